@@ -1,0 +1,5 @@
+# Write raw bytes to one joint's control table, starting at a named item.
+string joint_name
+string start_item_name
+uint16 data_length
+uint8[] data
