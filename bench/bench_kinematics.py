@@ -1,0 +1,39 @@
+"""Benchmark: one control cycle's kinematics (FK of all links + stacked 12x12 Jacobian in the
+support sole's frame + one damped-least-squares step), p50/p99 in microseconds.
+Target: p50 under 150 us."""
+import numpy as np
+
+from common import percentiles_us, time_calls, write_result
+from op3_manager.robot.dls import dls_step
+from op3_manager.robot.kinematics import Kinematics, rotation_error
+from op3_manager.robot.model import RobotModel
+
+TARGET_P50_US = 150.0
+
+
+def main():
+    model = RobotModel.load()
+    kin = Kinematics(model)
+    leg = np.array([model.joint_index[n] for n in model.leg_joints])
+    lo, hi = model.lower_limits(model.leg_joints), model.upper_limits(model.leg_joints)
+    q = model.init_pose() * 0.5
+    gains = np.full(12, 50.0)
+    eye = np.eye(3)
+
+    def cycle():
+        task = kin.support_task(q, 'left')
+        err = np.concatenate([-task.com * 0.01, rotation_error(eye, task.torso_rotation),
+                              -task.swing_pose[:3, 3] * 0.01, rotation_error(eye, task.swing_pose[:3, :3])])
+        return dls_step(task.jacobian, np.zeros(12), err, gains, q[leg], lo, hi, 0.008, 1e-3)
+
+    stages = {
+        'fk_all_links': percentiles_us(time_calls(lambda: kin.frames(q), 5000)),
+        'support_task_with_fk': percentiles_us(time_calls(lambda: kin.support_task(q, 'left'), 5000)),
+        'cycle_fk_jacobian_dls': percentiles_us(time_calls(cycle, 5000)),
+    }
+    p50 = stages['cycle_fk_jacobian_dls']['p50_us']
+    write_result('kinematics', {'stages': stages, 'target_p50_us': TARGET_P50_US, 'meets_target': p50 < TARGET_P50_US})
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,241 @@
+"""Whole-body kinematics of the OP3 for the control loop, batched in numpy.
+
+Frames: ``frames(q)`` gives every link's frame in the base frame (``body_link``);
+``support_task`` expresses the task quantities (whole-body CoM, torso orientation, swing sole
+pose) and their Jacobians in the *support sole's* frame, as the walking controller needs them:
+the support sole is taken as fixed and the robot as a tree rooted there.
+Units: metres, radians, kilograms. Joint vectors ``q`` are in RobotModel.joint_names order.
+
+Why not KDL here: KdlChains (kdl_tree.py) gives the same poses through PyKDL, but its Python
+object overhead (a few microseconds per frame) is too slow for an 8 ms cycle that needs all
+27 link frames; this module does the same tree walk level by level on stacked arrays.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _origin_matrix(origin):
+    """4x4 of a urdf_parser_py Pose (xyz, rpy with R = Rz(yaw) Ry(pitch) Rx(roll))."""
+    m = np.eye(4)
+    if origin is None:
+        return m
+    roll, pitch, yaw = origin.rpy if origin.rpy is not None else (0.0, 0.0, 0.0)
+    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    m[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                 [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                 [-sp, cp * sr, cp * cr]]
+    m[:3, 3] = origin.xyz if origin.xyz is not None else (0.0, 0.0, 0.0)
+    return m
+
+
+def _cross(a, b):
+    """Row-wise cross product of (n,3) arrays (np.cross is slow on small arrays)."""
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+                     a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
+
+
+def inverse_transform(t):
+    """Inverse of a 4x4 rigid transform."""
+    out = np.eye(4)
+    out[:3, :3] = t[:3, :3].T
+    out[:3, 3] = -t[:3, :3].T @ t[:3, 3]
+    return out
+
+
+@dataclass
+class SupportTask:
+    """Task quantities in the support sole's frame, Jacobian columns in leg-joint order
+    (left leg then right leg, RobotModel.leg_joints).
+
+    com: whole-body CoM (m); torso_rotation: body_link orientation (3x3);
+    swing_pose: the swing sole's pose (4x4); jacobian: 12x12 stacked
+    [CoM velocity; torso angular velocity; swing sole linear; swing sole angular].
+    """
+    support: str
+    com: np.ndarray
+    torso_rotation: np.ndarray
+    torso_position: np.ndarray
+    swing_pose: np.ndarray
+    jacobian: np.ndarray
+    support_pose_in_base: np.ndarray
+
+    @property
+    def com_jacobian(self):
+        return self.jacobian[0:3]
+
+    @property
+    def torso_jacobian(self):
+        return self.jacobian[3:6]
+
+    @property
+    def swing_jacobian(self):
+        return self.jacobian[6:12]
+
+
+class Kinematics:
+    """Precomputed tree of the model's URDF; all per-cycle work is array arithmetic."""
+
+    def __init__(self, model):
+        robot = model.urdf
+        children = {}
+        for joint in robot.joints:
+            children.setdefault(joint.parent, []).append(joint)
+        links_by_name = {l.name: l for l in robot.links}
+        root = robot.get_root()
+        order, parent, joint_of, depth = [root], [-1], [None], [0]
+        i = 0
+        while i < len(order):  # breadth first: parents before children
+            for joint in children.get(order[i], []):
+                order.append(joint.child)
+                parent.append(i)
+                joint_of.append(joint)
+                depth.append(depth[i] + 1)
+            i += 1
+        n = len(order)
+        self.model = model
+        self.link_names = order
+        self.link_index = {name: k for k, name in enumerate(order)}
+        self.parent = np.array(parent)
+        self.origin = np.tile(np.eye(4), (n, 1, 1))
+        self.axis = np.zeros((n, 3))
+        self.q_index = -np.ones(n, dtype=int)
+        for k, joint in enumerate(joint_of):
+            if joint is None:
+                continue
+            self.origin[k] = _origin_matrix(joint.origin)
+            if joint.type in ('revolute', 'continuous'):
+                self.axis[k] = np.asarray(joint.axis, dtype=float) / np.linalg.norm(joint.axis)
+                if joint.name in model.joint_index:
+                    self.q_index[k] = model.joint_index[joint.name]
+        self.revolute = np.nonzero(self.q_index >= 0)[0]
+        self._k1 = np.array([_skew(a) for a in self.axis])
+        self._k2 = self._k1 @ self._k1
+        self.levels = [np.nonzero(np.array(depth) == d)[0] for d in range(1, max(depth) + 1)]
+        self.mass = np.zeros(n)
+        self.cog = np.zeros((n, 4))
+        self.cog[:, 3] = 1.0
+        for k, name in enumerate(order):
+            inertial = links_by_name[name].inertial
+            if inertial is not None:
+                self.mass[k] = inertial.mass
+                self.cog[k, :3] = inertial.origin.xyz if inertial.origin is not None else 0.0
+        self.total_mass = float(self.mass.sum())
+        # distal[k, l] = 1 when link l is in the subtree of link k (k included)
+        self.distal = np.zeros((n, n))
+        for k in range(n):
+            j = k
+            while j >= 0:
+                self.distal[j, k] = 1.0
+                j = self.parent[j]
+        # each leg: link indices of its joints (the joint moving link k), base to foot
+        self.leg_links = {side: np.array([self.link_index[_child_of(robot, name)] for name in names])
+                          for side, names in model.legs.items()}
+        # Jacobian columns: the leg joints' links, left leg then right leg
+        self.leg_cols = np.concatenate([self.leg_links['left'], self.leg_links['right']])
+        self.support_mask = {'left': np.arange(12) < 6, 'right': np.arange(12) >= 6}
+        self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
+        self.base_index = self.link_index[model.base_link]
+
+    # ------------------------------------------------------------------ forward kinematics
+    def frames(self, q):
+        """(n_links, 4, 4) frame of every link in the base frame, for joint vector q (rad)."""
+        theta = np.zeros(len(self.link_names))
+        theta[self.revolute] = np.asarray(q, dtype=float)[self.q_index[self.revolute]]
+        s = np.sin(theta)[:, None, None]
+        c = np.cos(theta)[:, None, None]
+        rot = np.eye(3) + s * self._k1 + (1.0 - c) * self._k2
+        rel = self.origin.copy()
+        rel[:, :3, :3] = self.origin[:, :3, :3] @ rot
+        out = np.empty_like(rel)
+        out[0] = np.eye(4)
+        for idx in self.levels:
+            out[idx] = out[self.parent[idx]] @ rel[idx]
+        return out
+
+    def link_pose(self, q, link, reference=None, frames=None):
+        """Pose (4x4) of link in the frame of reference (default: the base link)."""
+        frames = self.frames(q) if frames is None else frames
+        pose = frames[self.link_index[link]]
+        if reference is None or reference == self.link_names[0]:
+            return pose.copy()
+        return inverse_transform(frames[self.link_index[reference]]) @ pose
+
+    def link_coms(self, frames):
+        """(n_links, 3) every link's centre of mass in the base frame."""
+        return np.einsum('nij,nj->ni', frames[:, :3, :], self.cog)
+
+    def com(self, q=None, frames=None):
+        """Whole-body CoM (m) in the base frame, all links (arms and head included)."""
+        frames = self.frames(q) if frames is None else frames
+        return self.mass @ self.link_coms(frames) / self.total_mass
+
+    # ------------------------------------------------------------------ support-rooted task
+    def support_task(self, q, support, frames=None):
+        """Task quantities and their 12x12 Jacobian in the frame of the support sole
+        ('left' or 'right'); the other sole is the swing sole."""
+        swing = 'right' if support == 'left' else 'left'
+        frames = self.frames(q) if frames is None else frames
+        weighted = self.mass[:, None] * self.link_coms(frames)
+        total_moment = weighted.sum(axis=0)
+        cols = self.leg_cols
+        is_support = self.support_mask[support]
+        sub_mass = self.distal[cols] @ self.mass
+        sub_moment = self.distal[cols] @ weighted
+        axes = (frames[cols, :3, :3] @ self.axis[cols, :, None])[:, :, 0]
+        points = frames[cols, :3, 3]
+        swing_sole = frames[self.sole_index[swing]]
+        # a support joint moves everything *but* its distal part (the support foot), the
+        # other way round; a swing joint moves its distal part
+        moving_mass = np.where(is_support, self.total_mass - sub_mass, sub_mass)
+        moving_moment = np.where(is_support[:, None], total_moment - sub_moment, sub_moment)
+        sign = np.where(is_support, -1.0, 1.0)[:, None]
+        signed_axes = sign * axes
+        levers = np.concatenate([moving_moment - moving_mass[:, None] * points, swing_sole[:3, 3] - points])
+        crossed = _cross(np.concatenate([signed_axes, signed_axes]), levers)
+        jac_base = np.empty((4, 3, 12))
+        jac_base[0] = crossed[:12].T / self.total_mass
+        jac_base[1] = np.where(is_support[:, None], signed_axes, 0.0).T
+        jac_base[2] = crossed[12:].T
+        jac_base[3] = signed_axes.T
+
+        support_pose = frames[self.sole_index[support]]
+        rot_sb = support_pose[:3, :3].T
+        jacobian = (rot_sb @ jac_base).reshape(12, 12)
+        sole_from_base = inverse_transform(support_pose)
+        com = sole_from_base[:3, :3] @ (total_moment / self.total_mass) + sole_from_base[:3, 3]
+        return SupportTask(support=support, com=com, torso_rotation=sole_from_base[:3, :3].copy(),
+                           torso_position=sole_from_base[:3, 3].copy(),
+                           swing_pose=sole_from_base @ swing_sole, jacobian=jacobian,
+                           support_pose_in_base=support_pose)
+
+
+def _child_of(robot, joint_name):
+    for joint in robot.joints:
+        if joint.name == joint_name:
+            return joint.child
+    raise ValueError('no joint %r in the URDF' % joint_name)
+
+
+def rotation_error(reference, actual):
+    """Rotation vector (rad, in the common frame) taking actual to reference: log(Rr Ra^T)."""
+    r = reference @ actual.T
+    r00, r01, r02 = r[0]
+    r10, r11, r12 = r[1]
+    r20, r21, r22 = r[2]
+    cos_angle = min(1.0, max(-1.0, (r00 + r11 + r22 - 1.0) / 2.0))
+    angle = math.acos(cos_angle)
+    vee = np.array([r21 - r12, r02 - r20, r10 - r01])
+    if angle < 1e-9:
+        return 0.5 * vee
+    if math.pi - angle < 1e-6:  # half-turn: the axis is any non-zero column of R + I
+        sym = r + np.eye(3)
+        axis = sym[:, np.argmax(np.linalg.norm(sym, axis=0))]
+        return angle * axis / np.linalg.norm(axis)
+    return (angle / (2.0 * math.sin(angle))) * vee
