@@ -51,6 +51,8 @@ class RobotModel:
         self.by_name = {j.name: j for j in joints}
         self.base_link = robot_config['base_link']
         self.sole_links = dict(robot_config['soles'])
+        # the link that carries each sole (its collision box is the sole)
+        self.foot_links = {side: self.urdf.parent_map[link][1] for side, link in self.sole_links.items()}
         self.sole_size = tuple(float(v) for v in robot_config['sole_size'])
         self.legs = {side: list(names) for side, names in robot_config['legs'].items()}
         self.leg_joints = self.legs['left'] + self.legs['right']

@@ -1,0 +1,136 @@
+"""A Dynamixel protocol 2.0 bus at 2 Mbps between the manager and the simulated servos.
+
+The one-cycle pipeline of the ROBOTIS controller: ``bulk_read()`` in cycle k returns what the
+servos answered at the end of cycle k-1; writes queued in cycle k (``sync_write``, ``write``,
+``write_bytes``) reach the servos' control tables at the start of cycle k+1. ``cycle()`` runs
+the servos for one control period between the two. The bus time of a cycle is computed from
+the packet sizes. Faults: lost status packets (the reader keeps the last value and counts the
+loss), servos that never answer, servos that report an overload.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from op3_manager.hardware.control_table import ControlTableError
+
+
+@dataclass
+class BulkRead:
+    """One bulk read as the manager receives it: raw values per joint and item."""
+    values: dict
+    lost: list = field(default_factory=list)   # joints whose status packet did not arrive
+    errors: dict = field(default_factory=dict)  # joint -> hardware_error_status, where non-zero
+
+
+@dataclass
+class BusStats:
+    cycles: int = 0
+    lost_packets: int = 0
+    refused_writes: int = 0
+    last_cycle_bus_time: float = 0.0
+    losses_by_joint: dict = field(default_factory=dict)
+
+
+class DynamixelBus:
+    """The bus over ``servos`` (a SimulatedServos); ``bus_cfg`` is config hardware.bus."""
+
+    def __init__(self, servos, bus_cfg):
+        self.servos = servos
+        self.tables = servos.tables
+        self.names = list(servos.model.joint_names)
+        self.cfg = bus_cfg
+        self.read_items = list(bus_cfg['read_items'])
+        layout = next(iter(self.tables.values())).layout
+        for item in self.read_items:
+            layout.item(item)  # unknown items fail here, at start-up
+        faults = bus_cfg.get('faults', {}) or {}
+        self.loss_probability = float(faults.get('read_loss_probability', 0.0))
+        self.silent = set(faults.get('silent_joints', []) or [])
+        self.rng = np.random.default_rng(int(faults.get('seed', 0)))
+        overload_bit = 1 << int(servos.device['error_bits']['overload'])
+        for name in faults.get('overloaded_joints', []) or []:
+            servos.bank.set_error(self.names.index(name), overload_bit)
+        self._pending = []    # writes queued this cycle
+        self._in_flight = []  # writes queued last cycle, delivered at the start of this one
+        self._last = {n: {item: self.tables[n].get(item) for item in self.read_items} for n in self.names}
+        self._lost_now = []
+        self.stats = BusStats()
+        self.write_errors = []  # (joint, item, reason) of refused writes, drained by the manager
+
+    # ----------------------------------------------------------------- manager side
+    def bulk_read(self):
+        """The answer to the bulk read requested last cycle."""
+        errors = {n: self.tables[n].get('hardware_error_status') for n in self.names
+                  if n not in self._lost_now and self.tables[n].get('hardware_error_status')}
+        return BulkRead(values={n: dict(v) for n, v in self._last.items()}, lost=list(self._lost_now), errors=errors)
+
+    def sync_write(self, item, values):
+        """Queue one item for several joints (raw units), sent as one sync-write packet."""
+        self._pending.append(('sync', item, dict(values)))
+
+    def write(self, joint, item, value):
+        """Queue a single-item write to one joint."""
+        self._pending.append(('sync', item, {joint: int(value)}))
+
+    def write_bytes(self, joint, start_item, data):
+        """Queue a raw control-table write (WriteControlTable)."""
+        self._pending.append(('bytes', start_item, {joint: bytes(data)}))
+
+    # ----------------------------------------------------------------- the bus itself
+    def cycle(self, period):
+        """Deliver last cycle's writes, run the servos for one period, sample the answers."""
+        self._deliver(self._in_flight)
+        self.stats.last_cycle_bus_time = self.cycle_bus_time(self._in_flight)
+        self._in_flight, self._pending = self._pending, []
+        self.servos.run_cycle(period)
+        self._sample()
+        self.stats.cycles += 1
+
+    def _deliver(self, packets):
+        for kind, item, per_joint in packets:
+            for joint, value in per_joint.items():
+                if joint in self.silent:
+                    continue
+                try:
+                    if kind == 'bytes':
+                        self.tables[joint].write_bytes(item, value)
+                    else:
+                        self.tables[joint].write(item, value)
+                except ControlTableError as exc:
+                    self.stats.refused_writes += 1
+                    self.write_errors.append((joint, item, str(exc)))
+
+    def _sample(self):
+        self._lost_now = []
+        for name in self.names:
+            lost = name in self.silent or (self.loss_probability > 0.0 and self.rng.random() < self.loss_probability)
+            if lost:
+                self._lost_now.append(name)
+                self.stats.lost_packets += 1
+                self.stats.losses_by_joint[name] = self.stats.losses_by_joint.get(name, 0) + 1
+                continue
+            table = self.tables[name]
+            self._last[name] = {item: table.get(item) for item in self.read_items}
+
+    # ----------------------------------------------------------------- bus-time model
+    def _packet_time(self, n_bytes):
+        return n_bytes * self.cfg['bits_per_byte'] / float(self.cfg['baudrate'])
+
+    def cycle_bus_time(self, packets=None):
+        """Seconds of bus traffic in one cycle: the writes sent, the bulk-read request, the
+        status packets of every servo that answers (after its return delay) and the OpenCR's."""
+        layout = next(iter(self.tables.values())).layout
+        overhead, status_overhead = self.cfg['packet_overhead'], self.cfg['status_overhead']
+        if packets is None:
+            packets = [('sync', 'goal_position', {n: 0 for n in self.names})]
+        total = 0
+        for kind, item, per_joint in packets:
+            size = len(next(iter(per_joint.values()))) if kind == 'bytes' else layout.item(item).size
+            total += overhead + 4 + len(per_joint) * (1 + size)
+        read_bytes = sum(layout.item(i).size for i in self.read_items)
+        devices = len(self.names) + 1  # the servos and the OpenCR
+        total += overhead + 5 * devices
+        answering = [n for n in self.names if n not in self.silent]
+        total += len(answering) * (status_overhead + read_bytes) + self.cfg['opencr_status_bytes']
+        delay = sum(self.tables[n].get('return_delay_time') for n in answering) * self.cfg['return_delay_unit']
+        return self._packet_time(total) + delay

@@ -1,0 +1,127 @@
+"""A Dynamixel control table: typed items over a byte memory, as the servo's firmware keeps it.
+
+Values are raw Dynamixel units (ticks, 0.229 rpm, 2.69 mA, gain units); little-endian, signed
+items in two's complement. EEPROM items refuse writes while torque is enabled, as on the servo.
+"""
+import struct
+from dataclasses import dataclass, field
+
+
+class ControlTableError(ValueError):
+    """A refused read or write (unknown item, read-only, out of range, EEPROM with torque on)."""
+
+
+@dataclass(frozen=True)
+class Item:
+    name: str
+    address: int
+    size: int
+    access: str
+    memory: str
+    minimum: int
+    maximum: int
+    default: int
+    codec: struct.Struct = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        fmt = {1: 'b', 2: 'h', 4: 'i'}[self.size]
+        object.__setattr__(self, 'codec', struct.Struct('<' + (fmt if self.signed else fmt.upper())))
+
+    @property
+    def signed(self):
+        return self.minimum < 0
+
+    @property
+    def writable(self):
+        return 'W' in self.access
+
+
+class ControlTableLayout:
+    """The items of one servo model, by name and by address."""
+
+    def __init__(self, items_config):
+        self.items = {}
+        for name, (address, size, access, memory, lo, hi, default) in items_config.items():
+            self.items[name] = Item(name, int(address), int(size), str(access), str(memory), int(lo), int(hi), int(default))
+        self.by_address = {item.address: item for item in self.items.values()}
+        self.size = max(i.address + i.size for i in self.items.values())
+
+    def item(self, name):
+        try:
+            return self.items[name]
+        except KeyError:
+            raise ControlTableError('unknown control table item %r' % name) from None
+
+    def item_at(self, address):
+        try:
+            return self.by_address[address]
+        except KeyError:
+            raise ControlTableError('no control table item starts at address %d' % address) from None
+
+
+class ControlTable:
+    """One servo's memory. ``write`` is the bus's view (access rules enforced); ``set`` is the
+    firmware's own update of read-only items."""
+
+    def __init__(self, layout, overrides=None):
+        self.layout = layout
+        self.memory = bytearray(layout.size)
+        for item in layout.items.values():
+            self._store(item, item.default)
+        for name, value in (overrides or {}).items():
+            self._store(layout.item(name), int(value))
+        self.listeners = []  # callables(item) after every accepted write
+
+    def _store(self, item, value):
+        item.codec.pack_into(self.memory, item.address, int(value))
+
+    def get(self, name):
+        """The value of an item (raw units)."""
+        item = self.layout.item(name)
+        return item.codec.unpack_from(self.memory, item.address)[0]
+
+    def set(self, name, value):
+        """Firmware-side update (read-only items included); range still enforced."""
+        item = self.layout.item(name)
+        item.codec.pack_into(self.memory, item.address, max(item.minimum, min(item.maximum, int(value))))
+
+    def write(self, name, value):
+        """A bus write of one item; raises ControlTableError when the servo would refuse it."""
+        item = self.layout.item(name)
+        if not item.writable:
+            raise ControlTableError('%s is read-only' % name)
+        value = int(value)
+        if not item.minimum <= value <= item.maximum:
+            raise ControlTableError('%s = %d is outside [%d, %d]' % (name, value, item.minimum, item.maximum))
+        if item.memory == 'EEPROM' and self.get('torque_enable'):
+            raise ControlTableError('%s is in EEPROM: refused while torque is enabled' % name)
+        self._store(item, value)
+        for listener in self.listeners:
+            listener(item)
+
+    def write_bytes(self, start_name_or_address, data):
+        """A raw write of bytes starting at an item (by name or address), as WriteControlTable
+        does; every item covered must be whole and writable."""
+        if isinstance(start_name_or_address, str):
+            address = self.layout.item(start_name_or_address).address
+        else:
+            address = int(start_name_or_address)
+        end = address + len(data)
+        pending = []
+        while address < end:
+            item = self.layout.item_at(address)
+            if address + item.size > end:
+                raise ControlTableError('%d bytes do not cover %s (%d bytes)' % (len(data), item.name, item.size))
+            offset = address - (end - len(data))
+            value = int.from_bytes(bytes(data[offset:offset + item.size]), 'little', signed=item.signed)
+            pending.append((item.name, value))
+            address += item.size
+            # skip the reserved gap to the next item, as the servo ignores reserved bytes
+            while address < end and address not in self.layout.by_address:
+                address += 1
+        for name, value in pending:
+            self.write(name, value)
+
+    def read_bytes(self, address, length):
+        """Raw bytes of the memory (a read of reserved bytes returns zeros)."""
+        return bytes(self.memory[address:address + length])

@@ -1,0 +1,168 @@
+"""The XM430-W350's firmware and motor, for a bank of servos at once (numpy arrays).
+
+Every ``firmware_period`` (1 ms) each servo: quantizes its encoder to ticks, runs its position
+PID on the tick error in Dynamixel gain units (KPP = P/128, KPI = I/65536, KPD = D/16) to a
+PWM duty saturated by pwm_limit / goal_pwm, and drives a DC motor whose torque follows the
+torque-speed line tau = tau_stall (duty - w / w_no_load) (so |w| cannot exceed w_no_load
+under its own drive), limited by current_limit and the stall torque. The gearbox adds viscous
+and (smoothed) Coulomb friction. It counts time spent at the torque limit and
+trips the overload error, dropping torque when the shutdown mask says so.
+Inputs are the joint's true position (rad) and speed (rad/s); the output is the joint torque
+(N.m). Control-table values are read through ``ControlTable`` listeners, so a bus write changes
+the firmware's behaviour from the next firmware period, as on the servo.
+"""
+import numpy as np
+
+POSITION_MODE = 3
+VELOCITY_MODE = 1
+CURRENT_MODE = 0
+
+
+class ServoBank:
+    """N servos' firmware state; index i is the servo of ``names[i]``."""
+
+    def __init__(self, names, tables, device, servo_cfg):
+        self.names = list(names)
+        self.tables = [tables[n] for n in self.names]
+        motor, fw = device['motor'], device['firmware']
+        self.tau_stall = float(motor['stall_torque'])
+        self.i_stall = float(motor['stall_current'])
+        self.w_no_load = float(motor['no_load_speed'])
+        self.pwm_full = float(motor['pwm_full_scale'])
+        self.p_div, self.i_div, self.d_div = float(fw['p_gain_divisor']), float(fw['i_gain_divisor']), float(fw['d_gain_divisor'])
+        self.period = float(fw['period'])
+        u = device['units']
+        self.rad_per_tick = float(u['rad_per_tick'])
+        self.zero_tick = int(u['zero_tick'])
+        self.current_unit = float(u['current_unit_a'])
+        self.rad_s_per_vel_unit = float(u['velocity_unit_rpm']) * 2.0 * np.pi / 60.0
+        self.viscous = float(servo_cfg['viscous_friction'])
+        self.coulomb = float(servo_cfg['coulomb_friction'])
+        self.coulomb_speed = float(servo_cfg['coulomb_smoothing_speed'])
+        self.backlash_ticks = float(servo_cfg.get('backlash', 0.0)) / self.rad_per_tick
+        self.overload_time = float(servo_cfg['overload_time'])
+        self.overload_margin = float(servo_cfg['overload_margin'])
+        self.overload_bit = 1 << int(device['error_bits']['overload'])
+        n = len(self.names)
+        self.integral = np.zeros(n)
+        self.vel_integral = np.zeros(n)
+        self.prev_error = np.zeros(n)
+        self.at_limit_time = np.zeros(n)
+        self.torque = np.zeros(n)
+        self.pwm = np.zeros(n)
+        self.present_ticks = np.full(n, float(self.zero_tick))
+        self._ticks_per_rad = 1.0 / self.rad_per_tick
+        self._arrays = {}
+        self._refresh_all()
+        for i, table in enumerate(self.tables):
+            table.listeners.append(lambda item, i=i: self._refresh(i, item.name))
+
+    # ----------------------------------------------------------------- control table cache
+    _CACHED = ('goal_position', 'position_p_gain', 'position_i_gain', 'position_d_gain', 'pwm_limit',
+               'goal_pwm', 'current_limit', 'goal_current', 'goal_velocity', 'velocity_p_gain',
+               'velocity_i_gain', 'torque_enable', 'operating_mode', 'shutdown', 'hardware_error_status',
+               'min_position_limit', 'max_position_limit')
+
+    def _refresh_all(self):
+        for name in self._CACHED:
+            self._arrays[name] = np.array([t.get(name) for t in self.tables], dtype=float)
+        self._derive()
+
+    def _derive(self):
+        """Per-servo constants the firmware loop needs, recomputed after each write."""
+        a = self._arrays
+        self._kpp = a['position_p_gain'] / self.p_div
+        self._kpi = a['position_i_gain'] / self.i_div
+        self._kpd = a['position_d_gain'] / self.d_div
+        self._pwm_cap = np.minimum(a['pwm_limit'], a['goal_pwm'])
+        self._tau_limit = np.minimum(a['current_limit'] * self.current_unit / self.i_stall * self.tau_stall,
+                                     self.tau_stall)
+        self._driving = ((a['torque_enable'] > 0) & (a['hardware_error_status'] == 0)).astype(float)
+        self._all_position_mode = bool(np.all(a['operating_mode'] == POSITION_MODE))
+
+    def _refresh(self, i, item_name):
+        if item_name == 'torque_enable':
+            table = self.tables[i]
+            if table.get('torque_enable') and table.get('hardware_error_status'):
+                table.set('torque_enable', 0)  # the firmware keeps torque off until a reboot
+            self.integral[i] = 0.0
+            self.vel_integral[i] = 0.0
+        if item_name in self._arrays:
+            self._arrays[item_name][i] = self.tables[i].get(item_name)
+            if item_name != 'goal_position':
+                self._derive()
+
+    def value(self, item_name):
+        """The cached array of a control-table item (raw units)."""
+        return self._arrays[item_name]
+
+    def reboot(self, i):
+        """The Dynamixel reboot instruction: clears the error status, torque off."""
+        self.tables[i].set('hardware_error_status', 0)
+        self.tables[i].set('torque_enable', 0)
+        self._refresh(i, 'hardware_error_status')
+        self._refresh(i, 'torque_enable')
+        self.at_limit_time[i] = 0.0
+
+    def set_error(self, i, bits):
+        """Raise hardware error bits on servo i (and drop torque if its shutdown mask says so)."""
+        table = self.tables[i]
+        table.set('hardware_error_status', table.get('hardware_error_status') | bits)
+        self._refresh(i, 'hardware_error_status')
+        if table.get('shutdown') & bits:
+            table.set('torque_enable', 0)
+            self._refresh(i, 'torque_enable')
+
+    # ----------------------------------------------------------------- the 1 kHz firmware
+    def firmware_step(self, position, velocity):
+        """One firmware period: joint positions (rad) and speeds (rad/s) -> joint torques (N.m)."""
+        a = self._arrays
+        ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
+        self.present_ticks = ticks
+        goal = np.minimum(np.maximum(a['goal_position'], a['min_position_limit']), a['max_position_limit'])
+        error = goal - ticks
+        if self.backlash_ticks > 0.0:  # the gear's slop: no drive until the error exceeds it
+            error = np.sign(error) * np.maximum(np.abs(error) - 0.5 * self.backlash_ticks, 0.0)
+        self.integral += error
+        derivative = error - self.prev_error
+        self.prev_error = error
+        pwm_cmd = self._kpp * error + self._kpi * self.integral + self._kpd * derivative
+        if not self._all_position_mode:
+            # velocity mode: PI on the speed error in velocity units (the firmware's velocity loop)
+            vel_error = a['goal_velocity'] - velocity / self.rad_s_per_vel_unit
+            self.vel_integral += vel_error
+            pwm_velocity = a['velocity_p_gain'] / 128.0 * vel_error + a['velocity_i_gain'] / 65536.0 * self.vel_integral
+            pwm_cmd = np.where(a['operating_mode'] == POSITION_MODE, pwm_cmd, pwm_velocity)
+        pwm_cap = self._pwm_cap
+        self.pwm = np.minimum(np.maximum(pwm_cmd, -pwm_cap), pwm_cap)
+        torque = self.tau_stall * (self.pwm / self.pwm_full - velocity / self.w_no_load)
+        if not self._all_position_mode:
+            # current mode: the goal current (signed units) sets the torque directly
+            current_torque = a['goal_current'] * self.current_unit / self.i_stall * self.tau_stall
+            torque = np.where(a['operating_mode'] == CURRENT_MODE, current_torque, torque)
+        tau_limit = self._tau_limit
+        torque = np.minimum(np.maximum(torque, -tau_limit), tau_limit) * self._driving
+        self.torque = torque
+        self._overload_watch(pwm_cmd, pwm_cap)
+        friction = self.viscous * velocity + self.coulomb * np.tanh(velocity / self.coulomb_speed)
+        return torque - friction
+
+    def _overload_watch(self, pwm_cmd, pwm_cap):
+        at_limit = self._driving * (np.abs(pwm_cmd) >= self.overload_margin * pwm_cap)
+        self.at_limit_time = (self.at_limit_time + self.period) * at_limit
+        if self.at_limit_time.max() <= self.overload_time:
+            return
+        for i in np.nonzero(self.at_limit_time > self.overload_time)[0]:
+            self.set_error(int(i), self.overload_bit)
+            self.at_limit_time[i] = 0.0
+
+    def sample_present(self, position, velocity):
+        """Write the present_* items as the firmware would (ticks, velocity and current units)."""
+        self.present_ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
+        current = self.torque / self.tau_stall * self.i_stall / self.current_unit
+        vel_units = velocity / self.rad_s_per_vel_unit
+        for i, table in enumerate(self.tables):
+            table.set('present_position', int(self.present_ticks[i]))
+            table.set('present_velocity', int(vel_units[i]))
+            table.set('present_current', int(current[i]))
+            table.set('present_pwm', int(self.pwm[i]))

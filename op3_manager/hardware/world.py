@@ -1,0 +1,251 @@
+"""The PyBullet world behind the servos: the OP3 on a ground plane, its IMU and ground truth.
+
+Frames: ``world`` is z up with the ground at z = 0. Poses are 4x4 matrices (m), twists
+(linear m/s, angular rad/s) in world axes, forces in N, the IMU's gyro (rad/s) and specific
+force (m/s^2) in ``imu_link`` axes. Physics runs at ``physics_dt`` (1 kHz) with the servo torques
+applied through PyBullet's TORQUE_CONTROL (the servo model adds the gearbox friction).
+
+Armature: PyBullet has no joint armature, so the reflected rotor inertia is added to each
+joint's child link, about the joint axis only (see README, "servo model").
+"""
+import numpy as np
+import pybullet
+
+from op3_manager import config as cfg
+from op3_manager.hardware.joint_backend import JointBackend
+from op3_manager.robot.kinematics import Kinematics, inverse_transform
+
+
+def _pose(pos, quat):
+    m = np.eye(4)
+    m[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    m[:3, 3] = pos
+    return m
+
+
+def _quat_from_matrix(r):
+    """(x, y, z, w) quaternion of a rotation matrix."""
+    w = np.sqrt(max(0.0, 1.0 + r[0, 0] + r[1, 1] + r[2, 2])) / 2.0
+    x = np.sqrt(max(0.0, 1.0 + r[0, 0] - r[1, 1] - r[2, 2])) / 2.0
+    y = np.sqrt(max(0.0, 1.0 - r[0, 0] + r[1, 1] - r[2, 2])) / 2.0
+    z = np.sqrt(max(0.0, 1.0 - r[0, 0] - r[1, 1] + r[2, 2])) / 2.0
+    x = np.copysign(x, r[2, 1] - r[1, 2])
+    y = np.copysign(y, r[0, 2] - r[2, 0])
+    z = np.copysign(z, r[1, 0] - r[0, 1])
+    return [x, y, z, w]
+
+
+class PyBulletWorld(JointBackend):
+    """The OP3 in PyBullet, in the model's joint order; starts resting on the ground."""
+
+    def __init__(self, model, world_cfg, servo_cfg, initial_q=None, gui=None):
+        self.model = model
+        self.cfg = world_cfg
+        self.dt = float(world_cfg['physics_dt'])
+        use_gui = world_cfg.get('gui', False) if gui is None else gui
+        self.client = pybullet.connect(pybullet.GUI if use_gui else pybullet.DIRECT)
+        c = self.client
+        pybullet.setGravity(0, 0, -float(world_cfg['gravity']), physicsClientId=c)
+        pybullet.setTimeStep(self.dt, physicsClientId=c)
+        pybullet.setPhysicsEngineParameter(numSolverIterations=int(world_cfg['solver_iterations']),
+                                           deterministicOverlappingPairs=1, physicsClientId=c)
+        plane_shape = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=c)
+        self.plane = pybullet.createMultiBody(0, plane_shape, physicsClientId=c)
+        friction = float(world_cfg['ground_friction'])
+        pybullet.changeDynamics(self.plane, -1, lateralFriction=friction, physicsClientId=c)
+        flags = pybullet.URDF_USE_INERTIA_FROM_FILE
+        if world_cfg.get('self_collision', True):
+            flags |= pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        self.body = pybullet.loadURDF(cfg.package_path(model.config['urdf']), [0, 0, 1], flags=flags,
+                                      physicsClientId=c)
+        self.joint_names = tuple(model.joint_names)
+        self.link_index = {model.base_link: -1}
+        joint_index = {}
+        for i in range(pybullet.getNumJoints(self.body, physicsClientId=c)):
+            info = pybullet.getJointInfo(self.body, i, physicsClientId=c)
+            joint_index[info[1].decode()] = i
+            self.link_index[info[12].decode()] = i
+        self.joint_ids = [joint_index[n] for n in self.joint_names]
+        self.foot_links = {side: self.link_index[link] for side, link in model.foot_links.items()}
+        self.sole_links = {side: self.link_index[link] for side, link in model.sole_links.items()}
+        self.imu_link = self.link_index[model.config['imu_link']]
+        for side in self.foot_links.values():
+            pybullet.changeDynamics(self.body, side, lateralFriction=friction, physicsClientId=c)
+        self._add_armature(float(servo_cfg['armature']))
+        # PyBullet's default joint motors off: the servos' torques are all that drives the joints
+        pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
+                                           forces=[0.0] * len(self.joint_ids), physicsClientId=c)
+        self.kinematics = Kinematics(model)
+        self.reset(model.init_pose() if initial_q is None else initial_q)
+        imu = world_cfg.get('imu', {})
+        self.imu_rng = np.random.default_rng(int(imu.get('seed', 0)))
+        self.gyro_noise = float(imu.get('gyro_noise', 0.0))
+        self.gyro_bias = np.asarray(imu.get('gyro_bias', [0.0, 0.0, 0.0]), dtype=float)
+        self.acc_noise = float(imu.get('acc_noise', 0.0))
+        self._push = None
+
+    def _add_armature(self, armature):
+        c = self.client
+        for j in self.joint_ids:
+            info = pybullet.getJointInfo(self.body, j, physicsClientId=c)
+            dyn = pybullet.getDynamicsInfo(self.body, j, physicsClientId=c)
+            axis_link = np.asarray(info[13], dtype=float)
+            principal = np.array(pybullet.getMatrixFromQuaternion(dyn[4])).reshape(3, 3)
+            axis_principal = principal.T @ axis_link
+            diagonal = np.asarray(dyn[2]) + armature * axis_principal ** 2
+            pybullet.changeDynamics(self.body, j, localInertiaDiagonal=diagonal.tolist(), physicsClientId=c)
+
+    # ----------------------------------------------------------------- set-up
+    def reset(self, q):
+        """Put the robot at rest in joint pose q, its left sole flat on the ground at the origin
+        area (both soles resting for a symmetric pose), yaw zero."""
+        c = self.client
+        q = np.asarray(q, dtype=float)
+        for jid, value in zip(self.joint_ids, q):
+            pybullet.resetJointState(self.body, jid, value, 0.0, physicsClientId=c)
+        frames = self.kinematics.frames(q)
+        sole = frames[self.kinematics.sole_index['left']]
+        other = frames[self.kinematics.sole_index['right']]
+        # body orientation that makes the sole flat; then lift so the lowest sole clears the ground
+        base_rot = sole[:3, :3].T
+        base = np.eye(4)
+        base[:3, :3] = base_rot
+        lowest = min((base @ sole)[2, 3], (base @ other)[2, 3])
+        mid = 0.5 * ((base @ sole)[:2, 3] + (base @ other)[:2, 3])
+        base[:2, 3] = -mid
+        base[2, 3] = -lowest + float(self.cfg['spawn_clearance'])
+        # PyBullet places the base by its inertial frame, not by the link frame
+        dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
+        inertial = base @ _pose(dyn[3], dyn[4])
+        pybullet.resetBasePositionAndOrientation(self.body, inertial[:3, 3].tolist(), _quat_from_matrix(inertial[:3, :3]),
+                                                 physicsClientId=c)
+        pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+        self.time = 0.0
+        self._last_imu_velocity = np.zeros(3)
+        self.specific_force = np.array([0.0, 0.0, float(self.cfg['gravity'])])
+
+    # ----------------------------------------------------------------- JointBackend
+    def joint_states(self):
+        states = pybullet.getJointStates(self.body, self.joint_ids, physicsClientId=self.client)
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def apply_torques(self, torques):
+        pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.TORQUE_CONTROL,
+                                           forces=list(torques), physicsClientId=self.client)
+
+    def substep(self):
+        if self._push is not None:
+            force, remaining = self._push
+            com, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
+            pybullet.applyExternalForce(self.body, -1, force.tolist(), list(com), pybullet.WORLD_FRAME,
+                                        physicsClientId=self.client)
+            remaining -= self.dt
+            self._push = (force, remaining) if remaining > 1e-12 else None
+        pybullet.stepSimulation(physicsClientId=self.client)
+        self.time += self.dt
+
+    def end_cycle(self, cycle_dt):
+        """Refresh the accelerometer from the IMU link's velocity change over the cycle."""
+        state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
+        velocity = np.asarray(state[6])
+        accel = (velocity - self._last_imu_velocity) / cycle_dt
+        self._last_imu_velocity = velocity
+        rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        self.specific_force = rot.T @ (accel + np.array([0.0, 0.0, float(self.cfg['gravity'])]))
+
+    def state_digest(self):
+        c = self.client
+        pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        lin, ang = pybullet.getBaseVelocity(self.body, physicsClientId=c)
+        q, v = self.joint_states()
+        return np.concatenate([pos, orn, lin, ang, q, v]).tobytes()
+
+    # ----------------------------------------------------------------- sensors
+    def imu(self):
+        """OpenCR-like IMU: orientation (x, y, z, w) of imu_link in world, gyro (rad/s) and
+        specific force (m/s^2) in imu_link axes, with the configured noise and bias."""
+        state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
+        rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        gyro = rot.T @ np.asarray(state[7]) + self.gyro_bias
+        acc = self.specific_force.copy()
+        if self.gyro_noise > 0.0:
+            gyro = gyro + self.imu_rng.normal(0.0, self.gyro_noise, 3)
+        if self.acc_noise > 0.0:
+            acc = acc + self.imu_rng.normal(0.0, self.acc_noise, 3)
+        return {'orientation': np.asarray(state[5]), 'gyro': gyro, 'acc': acc}
+
+    # ----------------------------------------------------------------- ground truth
+    def link_pose(self, link):
+        """World pose (4x4) of a URDF link's frame."""
+        index = self.link_index[link]
+        c = self.client
+        if index == -1:
+            pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=c)
+            dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
+            return _pose(pos, orn) @ inverse_transform(_pose(dyn[3], dyn[4]))
+        state = pybullet.getLinkState(self.body, index, computeForwardKinematics=1, physicsClientId=c)
+        return _pose(state[4], state[5])
+
+    def torso_pose(self):
+        return self.link_pose(self.model.base_link)
+
+    def torso_twist(self):
+        """(linear m/s of the torso's centre of mass, angular rad/s), world axes."""
+        lin, ang = pybullet.getBaseVelocity(self.body, physicsClientId=self.client)
+        return np.asarray(lin), np.asarray(ang)
+
+    def torso_tilt(self):
+        """Angle (rad) between the torso's z axis and the world's vertical."""
+        z_axis = self.torso_pose()[:3, 2]
+        return float(np.arccos(np.clip(z_axis[2], -1.0, 1.0)))
+
+    def sole_pose(self, side):
+        return self.link_pose(self.model.sole_links[side])
+
+    def contacts(self):
+        """Robot-ground contact points: list of (link name, world point, normal force N, force
+        vector N acting on the robot)."""
+        out = []
+        names = {v: k for k, v in self.link_index.items()}
+        for cp in pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client):
+            normal = np.asarray(cp[7])  # on the plane, pointing to the robot
+            force = cp[9] * normal + cp[10] * np.asarray(cp[11]) + cp[12] * np.asarray(cp[13])
+            out.append((names.get(cp[3], str(cp[3])), np.asarray(cp[6]), float(cp[9]), force))
+        return out
+
+    def foot_wrenches(self, contacts=None):
+        """Per foot: total force (N, world), and centre of pressure (world point) or None."""
+        contacts = self.contacts() if contacts is None else contacts
+        out = {}
+        for side, link_index in self.foot_links.items():
+            link = self.model.foot_links[side]
+            pts = [(p, fn, f) for name, p, fn, f in contacts if name == link]
+            total = sum((f for _, _, f in pts), np.zeros(3))
+            fz = sum(fn for _, fn, _ in pts)
+            cop = sum((fn * p for p, fn, _ in pts), np.zeros(3)) / fz if fz > 1e-9 else None
+            out[side] = {'force': total, 'normal_force': fz, 'cop': cop}
+        return out
+
+    def zmp(self, contacts=None):
+        """The ZMP (world x, y) from the ground contact forces, or None in flight."""
+        contacts = self.contacts() if contacts is None else contacts
+        fz = sum(c[2] for c in contacts)
+        if fz <= 1e-9:
+            return None
+        return sum((c[2] * c[1] for c in contacts), np.zeros(3))[:2] / fz
+
+    def non_sole_ground_contacts(self, contacts=None):
+        """Names of links other than the feet that touch the ground."""
+        contacts = self.contacts() if contacts is None else contacts
+        feet = set(self.model.foot_links.values())
+        return sorted({name for name, _, _, _ in contacts if name not in feet})
+
+    def push(self, force, duration):
+        """Push the torso with a world-frame force (N) at its centre of mass for duration (s);
+        an impulse is a force over one physics step (impulse / dt)."""
+        self._push = (np.asarray(force, dtype=float), float(duration))
+
+    def close(self):
+        if self.client is not None:
+            pybullet.disconnect(self.client)
+            self.client = None

@@ -1,0 +1,260 @@
+"""The hardware layer: XM430-W350 servos, the 2 Mbps bus, the PyBullet world (no ROS master)."""
+import numpy as np
+import pytest
+
+from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout
+from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.hardware.robot import load_device
+from op3_manager.hardware.units import Units
+from op3_manager.robot.support import signed_distance, support_polygon
+
+CYCLE = 0.008
+W_NO_LOAD = 4.82
+TAU_STALL = 4.1
+
+
+@pytest.fixture(scope='module')
+def device():
+    return load_device(load_hardware_config()['servo'])
+
+
+def rig(model, inertia=0.01, override=None):
+    """All twenty servos on independent rotors of known inertia (the memory backend)."""
+    return build_hardware(model, load_hardware_config(override), backend='memory', rigid_inertia=inertia,
+                          initial_q=np.zeros(len(model.joint_names)))
+
+
+def run(hw, seconds):
+    for _ in range(int(round(seconds / CYCLE))):
+        hw.bus.cycle(CYCLE)
+
+
+def test_units_are_the_firmware_units(device):
+    u = Units(device)
+    assert u.rad_to_ticks(0.0) == 2048
+    assert u.rad_to_ticks(np.pi) == 2048 + 2048
+    assert u.ticks_to_rad(2049) == pytest.approx(0.0015340, abs=1e-7)
+    # 0.229 rpm; the device file's 41.7079 units per rad/s rounds it (they differ by 2e-4)
+    assert u.rad_s_per_unit * 41.7079 == pytest.approx(1.0, rel=5e-4)
+    assert u.amps_to_units(0.00269 * 10) == 10
+
+
+def test_control_table_by_name_and_address(device):
+    table = ControlTable(ControlTableLayout(device['control_table']), {'ID': 14})
+    assert table.get('ID') == 14 and table.get('model_number') == 1020
+    table.write('position_p_gain', 640)
+    assert table.get('position_p_gain') == 640
+    table.write_bytes(116, (3000).to_bytes(4, 'little'))  # goal_position by address
+    assert table.get('goal_position') == 3000
+    table.write_bytes('position_d_gain', bytes([1, 0, 2, 0, 3, 0]))  # D, I, P in one packet
+    assert (table.get('position_d_gain'), table.get('position_i_gain'), table.get('position_p_gain')) == (1, 2, 3)
+    assert table.read_bytes(116, 4) == (3000).to_bytes(4, 'little')
+    with pytest.raises(ControlTableError, match='read-only'):
+        table.write('present_position', 5)
+    with pytest.raises(ControlTableError, match='outside'):
+        table.write('pwm_limit', 900)
+    with pytest.raises(ControlTableError, match='unknown'):
+        table.write('turbo', 1)
+    table.write('goal_position', -5)  # signed items round-trip negative values
+    assert table.get('goal_position') == -5
+
+
+def test_eeprom_write_refused_with_torque_on(device, model):
+    table = ControlTable(ControlTableLayout(device['control_table']))
+    table.write('operating_mode', 3)  # torque off: accepted
+    table.write('torque_enable', 1)
+    with pytest.raises(ControlTableError, match='EEPROM'):
+        table.write('operating_mode', 1)
+    assert table.get('operating_mode') == 3
+    # through the bus: refused, counted, reported, nothing changed
+    hw = rig(model)
+    hw.bus.write('r_knee', 'max_position_limit', 3000)
+    run(hw, 2 * CYCLE)
+    assert hw.bus.stats.refused_writes == 1
+    assert hw.bus.write_errors[0][0] == 'r_knee' and 'EEPROM' in hw.bus.write_errors[0][2]
+    assert hw.servos.tables['r_knee'].get('max_position_limit') == 4095
+
+
+def test_step_response_respects_the_no_load_speed(model):
+    """A 0.5 rad goal step with P 800 on a rotor of 0.01 kg.m^2 settles, never above 4.82 rad/s."""
+    hw = rig(model, inertia=0.01)
+    units = hw.servos.units
+    i = model.joint_index['r_el']
+    hw.bus.sync_write('goal_position', {'r_el': int(units.rad_to_ticks(0.5))})
+    speeds, positions = [], []
+    for _ in range(int(1.5 / CYCLE)):
+        hw.bus.cycle(CYCLE)
+        q, v = hw.world.joint_states()
+        speeds.append(abs(v[i]))
+        positions.append(q[i])
+    assert max(speeds) < W_NO_LOAD
+    assert hw.servos.peak_speed[i] < W_NO_LOAD
+    assert max(speeds) > 1.0  # it did move briskly
+    settled = np.array(positions[-25:])
+    assert np.all(np.abs(settled - 0.5) < 4 * units.rad_per_tick)
+
+
+def test_stalled_joint_never_exceeds_stall_torque(model):
+    hw = rig(model, inertia=1e6, override={'servo': {'overload_time': 100.0}})  # a locked shaft
+    for name in ('r_knee', 'l_hip_pitch'):
+        hw.bus.sync_write('goal_position', {name: 4000})
+    run(hw, 0.5)
+    i = model.joint_index['r_knee']
+    assert hw.servos.peak_torque[i] <= TAU_STALL + 1e-9
+    assert hw.servos.peak_torque[i] > 0.99 * TAU_STALL  # it is pushing as hard as it can
+
+
+def test_present_position_is_quantized_to_ticks(model):
+    hw = rig(model)
+    hw.bus.sync_write('goal_position', {'head_pan': 2048 + 301})
+    run(hw, 0.3)
+    run(hw, CYCLE)  # one more: the read of this cycle is the sample of the last one
+    q, _ = hw.world.joint_states()
+    read = hw.bus.bulk_read().values['head_pan']['present_position']
+    assert isinstance(read, int)
+    true_ticks = q[model.joint_index['head_pan']] / hw.servos.units.rad_per_tick + 2048
+    assert abs(read - true_ticks) <= 0.5 + 1e-9
+    assert read != true_ticks  # the reading is a tick, the shaft is somewhere between ticks
+
+
+def test_overload_trips_and_drops_torque(model):
+    hw = rig(model, inertia=1e6, override={'servo': {'overload_time': 0.4}})
+    hw.bus.sync_write('goal_position', {'l_knee': 4000})
+    run(hw, 0.3)
+    table = hw.servos.tables['l_knee']
+    assert table.get('hardware_error_status') == 0 and table.get('torque_enable') == 1
+    run(hw, 0.3)
+    assert table.get('hardware_error_status') & (1 << 5)
+    assert table.get('torque_enable') == 0
+    assert hw.servos.bank.torque[model.joint_index['l_knee']] == 0.0
+    assert hw.bus.bulk_read().errors['l_knee'] & (1 << 5)
+    # torque cannot come back until a reboot
+    hw.bus.write('l_knee', 'torque_enable', 1)
+    run(hw, 2 * CYCLE)
+    assert table.get('torque_enable') == 0
+    hw.servos.bank.reboot(model.joint_index['l_knee'])
+    assert table.get('hardware_error_status') == 0
+
+
+def test_packet_loss_keeps_last_values_and_counts(model):
+    hw = rig(model, override={'bus': {'faults': {'read_loss_probability': 0.1, 'seed': 3}}})
+    cycles = 300
+    previous = hw.bus.bulk_read()
+    lost_seen = 0
+    for k in range(cycles):
+        hw.bus.sync_write('goal_position', {n: 2048 + (k % 50) * 4 for n in model.joint_names})
+        hw.bus.cycle(CYCLE)
+        now = hw.bus.bulk_read()
+        for name in now.lost:
+            assert now.values[name] == previous.values[name]
+        lost_seen += len(now.lost)
+        previous = now
+    total = cycles * len(model.joint_names)
+    assert hw.bus.stats.lost_packets == lost_seen
+    assert 0.07 * total < lost_seen < 0.13 * total  # 10 % within binomial bounds (6000 packets)
+
+
+def test_silent_and_overloaded_servos(model):
+    hw = rig(model, override={'bus': {'faults': {'silent_joints': ['head_tilt'], 'overloaded_joints': ['r_el']}}})
+    before = hw.bus.bulk_read().values['head_tilt']['present_position']
+    hw.bus.sync_write('goal_position', {'head_tilt': 2500})
+    run(hw, 0.2)
+    read = hw.bus.bulk_read()
+    assert 'head_tilt' in read.lost and read.values['head_tilt']['present_position'] == before
+    assert hw.servos.tables['head_tilt'].get('goal_position') != 2500  # it never heard the write
+    assert read.errors['r_el'] & (1 << 5)
+    assert hw.bus.stats.losses_by_joint['head_tilt'] == 25
+
+
+def test_one_cycle_pipeline(model):
+    hw = rig(model)
+    table = hw.servos.tables['r_knee']
+    hw.bus.sync_write('goal_position', {'r_knee': 2100})  # written in cycle k
+    hw.bus.cycle(CYCLE)
+    assert table.get('goal_position') != 2100  # not yet at the servo during cycle k
+    hw.bus.cycle(CYCLE)
+    assert table.get('goal_position') == 2100  # reached it at the start of cycle k+1
+    # a read in cycle k is what was sampled at the end of cycle k-1
+    sampled = table.get('present_position')
+    assert hw.bus.bulk_read().values['r_knee']['present_position'] == sampled
+
+
+def test_bus_time_for_twenty_servos(model):
+    hw = rig(model)
+    t = hw.bus.cycle_bus_time()
+    assert 3.2e-3 < t < 3.6e-3
+    hw.bus.sync_write('goal_position', {n: 2048 for n in model.joint_names})
+    hw.bus.cycle(CYCLE)
+    hw.bus.cycle(CYCLE)
+    assert hw.bus.stats.last_cycle_bus_time == pytest.approx(t)
+
+
+@pytest.fixture(scope='module')
+def standing(model):
+    """The OP3 in PyBullet holding its init pose with P 800 for 10 s, ground truth logged."""
+    hw = build_hardware(model, load_hardware_config())
+    w = hw.world
+    log = {'zmp_inside': [], 'tilt': [], 'z': [], 'other_contacts': set(), 'fz': []}
+    for _ in range(int(10.0 / CYCLE)):
+        hw.bus.cycle(CYCLE)
+        contacts = w.contacts()
+        zmp = w.zmp(contacts)
+        polygon = support_polygon([w.sole_pose('left'), w.sole_pose('right')], model.sole_size)
+        log['zmp_inside'].append(zmp is not None and signed_distance(polygon, zmp) <= 0.0)
+        log['tilt'].append(np.degrees(w.torso_tilt()))
+        log['z'].append(w.torso_pose()[2, 3])
+        log['other_contacts'].update(w.non_sole_ground_contacts(contacts))
+        log['fz'].append(sum(c[2] for c in contacts))
+    log['imu'] = w.imu()
+    yield hw, log
+    hw.close()
+
+
+def test_op3_holds_its_init_pose_for_ten_seconds(standing):
+    _, log = standing
+    assert all(log['zmp_inside'])
+    assert max(log['tilt']) < 20.0
+    assert min(log['z']) > 0.10  # the squat: body_link about 0.13 m up
+    assert not log['other_contacts']
+    assert np.mean(log['fz'][-100:]) == pytest.approx(3.14747 * 9.81, rel=0.02)
+
+
+def test_imu_at_rest(standing):
+    hw, _ = standing
+    imu = hw.world.imu()
+    assert np.abs(imu['gyro']).max() < 0.05
+    assert np.linalg.norm(imu['acc']) == pytest.approx(9.81, rel=0.02)
+
+
+def test_push_moves_the_torso(model):
+    hw = build_hardware(model, load_hardware_config())
+    run(hw, 0.5)
+    x0 = hw.world.torso_pose()[0, 3]
+    hw.world.push([15.0, 0.0, 0.0], 0.1)
+    run(hw, 0.2)
+    assert hw.world.torso_pose()[0, 3] - x0 > 0.005
+    hw.close()
+
+
+def test_lockstep_is_bit_identical(model):
+    digests = []
+    for _ in range(2):
+        hw = build_hardware(model, load_hardware_config())
+        for k in range(150):
+            hw.bus.sync_write('goal_position', {'l_sho_pitch': 2048 + 4 * k, 'r_knee': 2048 - 700 - k})
+            hw.bus.cycle(CYCLE)
+        digests.append(hw.world.state_digest())
+        hw.close()
+    assert digests[0] == digests[1]
+
+
+def test_support_polygon_geometry():
+    pose = np.eye(4)
+    square = support_polygon([pose], (0.2, 0.1))
+    assert len(square) == 4
+    assert signed_distance(square, [0.0, 0.0]) == pytest.approx(-0.05)
+    assert signed_distance(square, [0.15, 0.0]) == pytest.approx(0.05)
+    right = np.eye(4)
+    right[1, 3] = -0.3
+    both = support_polygon([pose, right], (0.2, 0.1))
+    assert signed_distance(both, [0.0, -0.15]) < 0  # between the feet: inside the hull
