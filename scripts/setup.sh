@@ -44,12 +44,11 @@ fi
 # shellcheck disable=SC1091
 source .venv/bin/activate
 mkdir -p build
-if [ ! -f build/CMakeCache.txt ]; then
-  step "configuring the catkin build in build/"
-  cmake -S . -B build -DPYTHON_EXECUTABLE="$root/.venv/bin/python" \
-    -DCATKIN_DEVEL_PREFIX="$root/build/devel" -DCATKIN_ENABLE_TESTING=ON >build/cmake.log 2>&1 \
-    || { cat build/cmake.log; fail "cmake configure"; }
-fi
+# configure every time: the node and test-node lists are globbed at configure time
+[ -f build/CMakeCache.txt ] || step "configuring the catkin build in build/"
+cmake -S . -B build -DPYTHON_EXECUTABLE="$root/.venv/bin/python" \
+  -DCATKIN_DEVEL_PREFIX="$root/build/devel" -DCATKIN_ENABLE_TESTING=ON >build/cmake.log 2>&1 \
+  || { cat build/cmake.log; fail "cmake configure"; }
 make -C build --no-print-directory -s -j2 >build/make.log 2>&1 || { cat build/make.log; fail "catkin build"; }
 [ -f build/devel/setup.bash ] || fail "build/devel/setup.bash missing after the build"
 step "ready (source build/devel/setup.bash to use the package)"

@@ -24,6 +24,12 @@ class Hardware:
             self.world.close()
 
 
+def build_hardware_process(model, hw_cfg, backend='pybullet', initial_q=None):
+    """The same hardware in a process of its own (physics overlaps the manager's work)."""
+    from op3_manager.hardware.process import HardwareProcess
+    return HardwareProcess(model, hw_cfg, backend=backend, initial_q=initial_q)
+
+
 def build_hardware(model, hw_cfg, backend='pybullet', gui=None, initial_q=None, rigid_inertia=0.01):
     """The simulated OP3 hardware. backend: 'pybullet' (the world) or 'memory' (independent
     rigid joints of ``rigid_inertia`` kg.m^2, for unit tests)."""

@@ -1,0 +1,44 @@
+# The manager: its cycle, clock and the modules it runs. Adding a module is an entry here.
+manager:
+  control_cycle_ms: 8
+  realtime: false            # false: lockstep (simulated time, /clock); true: absolute deadlines
+  real_time_factor: 0.0      # lockstep pacing: 0 = as fast as possible, 1.0 = watchable
+  realtime_clock:
+    spin: 0.0003             # s of busy-wait before each deadline
+    overrun_threshold: 0.0001  # s late that counts as an overrun (ROBOTIS: 0.1 ms)
+    overrun_reset: 0.003     # s: the next deadline after an overrun is now + this (ROBOTIS: 3 ms)
+  hardware_process: true     # run the simulated hardware in its own process (overlaps physics)
+  ownership_timeout: 3.0     # s to wait for modules that keep running after stop()
+  ini_pose_at_start: true    # publish ini_pose once after start, as op3_manager does
+  ini_pose_delay: 0.5        # s after start
+  sensor_modules: []
+  motion_modules:
+    - name: base_module
+      module: op3_manager.modules.base:BaseModule
+      params: {move_time: 4.0, profile: minimum_jerk}
+ros:
+  diagnostics_period: 1.0    # s (of the manager's clock) between /diagnostics messages
+  command_timeout: 2.0       # s a service call waits for the loop to run its request
+  frame_id: body_link
+  imu_frame_id: imu_link
+  world_frame_id: world
+  topics:
+    enable_ctrl_module: /robotis/enable_ctrl_module
+    set_joint_ctrl_modules: /robotis/set_joint_ctrl_modules
+    set_control_mode: /robotis/set_control_mode
+    set_joint_states: /robotis/set_joint_states
+    sync_write_item: /robotis/sync_write_item
+    write_control_table: /robotis/write_control_table
+    enable_offset: /robotis/enable_offset
+    ini_pose: /robotis/base/ini_pose
+    present_joint_states: /robotis/present_joint_states
+    goal_joint_states: /robotis/goal_joint_states
+    joint_states: /joint_states
+    present_joint_ctrl_modules: /robotis/present_joint_ctrl_modules
+    status: /robotis/status
+    imu: /robotis/open_cr/imu
+    diagnostics: /diagnostics
+    get_present_joint_ctrl_modules: /robotis/get_present_joint_ctrl_modules
+    set_present_joint_ctrl_modules: /robotis/set_present_joint_ctrl_modules
+    set_present_ctrl_modules: /robotis/set_present_ctrl_modules
+    load_offset: /robotis/load_offset

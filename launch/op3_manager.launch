@@ -1,0 +1,32 @@
+<launch>
+  <!-- The OP3 manager with the simulated robot, and robot_state_publisher.
+       gui: PyBullet window; realtime: false = lockstep (simulated time on /clock);
+       control_cycle_ms: the manager's period; config: the manager YAML (modules, topics). -->
+  <arg name="gui" default="false"/>
+  <arg name="realtime" default="false"/>
+  <arg name="control_cycle_ms" default="8"/>
+  <arg name="real_time_factor" default="0.0"/>
+  <arg name="config" default="$(find op3_manager)/config/manager.yaml"/>
+  <arg name="hardware_config" default="$(find op3_manager)/config/hardware.yaml"/>
+  <arg name="duration" default="0"/>
+  <arg name="summary_file" default=""/>
+  <arg name="output" default="screen"/>
+
+  <param name="use_sim_time" value="$(eval not realtime)"/>
+  <param name="robot_description" textfile="$(find op3_manager)/urdf/op3.urdf"/>
+
+  <node pkg="op3_manager" type="op3_manager" name="op3_manager" output="$(arg output)" required="true">
+    <rosparam file="$(arg config)" command="load"/>
+    <rosparam file="$(arg hardware_config)" command="load"/>
+    <param name="gui" value="$(arg gui)"/>
+    <param name="realtime" value="$(arg realtime)"/>
+    <param name="control_cycle_ms" value="$(arg control_cycle_ms)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="summary_file" value="$(arg summary_file)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50"/>
+  </node>
+</launch>

@@ -1,0 +1,419 @@
+"""The ROBOTIS controller cycle, over any Bus (the simulated Dynamixel bus or a test double).
+
+One ``process(sensors_in)``, in the ROBOTIS order:
+  1. take the bulk read of last cycle -> every joint's present state (rad, SI units);
+  2. (the goals computed last cycle were queued on the bus and go out at the start of this one);
+  3. sensor modules; their results are merged into ``sensors``;
+  4. every enabled motion module, in registration order;
+  5. the one-owner-per-joint filter; joints owned by ``none`` hold their last goal;
+  6. validation (NaN/inf refused, beyond-limit goals clamped), offsets, and the sync write of
+     this cycle's goals, which reach the servos at the start of the next cycle.
+Commands (ownership, control mode, direct goals, raw writes, offsets) are methods called
+between cycles; each returns (ok, reason) and reports on the status queue. Nothing here knows
+ROS or PyBullet.
+"""
+import math
+import time
+from collections import OrderedDict
+
+import yaml
+
+from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState,
+                                          is_finite_number)
+from op3_manager.hardware.control_table import ControlTableError
+
+NONE = 'none'
+DIRECT_MODE = 'DirectControlMode'
+MOTION_MODE = 'MotionModuleMode'
+OPERATING_MODE = {'position': 3, 'velocity': 1, 'torque': 0}
+GAIN_ITEMS = ('position_p_gain', 'position_i_gain', 'position_d_gain')
+
+
+class Controller:
+    """The manager's controller: modules, joint ownership, direct mode, offsets."""
+
+    def __init__(self, model, bus, units, motion_modules=(), sensor_modules=(), control_cycle=0.008,
+                 ownership_timeout=3.0, clock=time.perf_counter):
+        self.model = model
+        self.bus = bus
+        self.units = units
+        self.control_cycle = float(control_cycle)
+        self.ownership_timeout = float(ownership_timeout)
+        self.clock = clock
+        self.joint_names = list(model.joint_names)
+        self.modules = OrderedDict((m.name, m) for m in motion_modules)
+        self.sensor_modules = list(sensor_modules)
+        self.dxls = {n: DynamixelState() for n in self.joint_names}
+        self.owner = {n: NONE for n in self.joint_names}
+        self.enabled = set()
+        self.explicitly_enabled = set()
+        self.mode = MOTION_MODE
+        self.direct_goals = {}
+        self.offsets = {n: 0.0 for n in self.joint_names}
+        self.offsets_enabled = False
+        self.sensors = {}
+        self.statuses = []        # (level, module name, text), drained by the ROS layer
+        self.ownership_changed = True
+        self._pending = None      # (new owner map, modules asked to stop, cycles waited)
+        self._active_warnings = set()
+        self._written_gains = {}
+        self.stage_times = {}
+        self.module_times = {}
+        self._read_once = False
+        for module in self.modules.values():
+            module.initialize(self.control_cycle * 1000.0, model)
+            if module.control_mode not in CONTROL_MODES:
+                raise ValueError('module %s has control mode %r (one of %s)' % (module.name, module.control_mode, CONTROL_MODES))
+            bad = [j for j in module.result if j not in self.dxls]
+            if bad:
+                raise ValueError('module %s drives unknown joints %s' % (module.name, bad))
+        for sensor in self.sensor_modules:
+            sensor.initialize(self.control_cycle * 1000.0, model)
+
+    # ----------------------------------------------------------------- status
+    def report(self, level, module, text):
+        self.statuses.append((level, module, text))
+
+    def drain_statuses(self):
+        out, self.statuses = self.statuses, []
+        return out
+
+    def _warn_once(self, key, level, module, text, active):
+        """Report a condition when it starts, not on every cycle it lasts."""
+        if active and key not in self._active_warnings:
+            self._active_warnings.add(key)
+            self.report(level, module, text)
+        elif not active:
+            self._active_warnings.discard(key)
+
+    # ----------------------------------------------------------------- the cycle
+    def process(self, sensors_in=None):
+        t0 = self.clock()
+        self._read()
+        t1 = self.clock()
+        self.sensors = dict(sensors_in or {})
+        for sensor in self.sensor_modules:
+            try:
+                sensor.process(self.dxls, self.sensors)
+                self.sensors.update(sensor.result)
+            except Exception as exc:  # a sensor module must not stop the loop
+                self._warn_once(('sensor', sensor.name), STATUS_ERROR, sensor.name, 'sensor module raised: %r' % exc, True)
+        t2 = self.clock()
+        self._advance_ownership()
+        module_times = {}
+        if self.mode == MOTION_MODE:
+            for name, module in self.modules.items():
+                if name not in self.enabled:
+                    continue
+                start = self.clock()
+                try:
+                    module.process(self.dxls, self.sensors)
+                except Exception as exc:
+                    self._module_failed(module, exc)
+                module_times[name] = self.clock() - start
+                for level, text in module.drain_statuses():
+                    self.report(level, name, text)
+        t3 = self.clock()
+        self._write()
+        t4 = self.clock()
+        self.stage_times = {'read': t1 - t0, 'sensors': t2 - t1, 'modules': t3 - t2, 'write': t4 - t3}
+        self.module_times = module_times
+
+    def _read(self):
+        read = self.bus.bulk_read()
+        lost = set(read.lost)
+        for name in self.joint_names:
+            if name in lost and self._read_once:
+                continue
+            values = read.values[name]
+            dxl = self.dxls[name]
+            offset = self.offsets[name] if self.offsets_enabled else 0.0
+            if 'present_position' in values:
+                dxl.present_position = float(self.units.ticks_to_rad(values['present_position'])) - offset
+            if 'present_velocity' in values:
+                dxl.present_velocity = float(self.units.units_to_rad_s(values['present_velocity']))
+            if 'present_current' in values:
+                dxl.present_torque = float(self.units.units_to_amps(values['present_current']))
+            for gain in GAIN_ITEMS:
+                if gain in values:
+                    setattr(dxl, gain, values[gain])
+            if not self._read_once:
+                dxl.goal_position = dxl.present_position
+        self._read_once = True
+        for name in lost:
+            self._warn_once(('lost', name), STATUS_WARN, 'bus', 'no status packet from %s (kept its last value)' % name, True)
+        for name in set(self.joint_names) - lost:
+            self._warn_once(('lost', name), STATUS_WARN, 'bus', '', False)
+        for name, error in read.errors.items():
+            self._warn_once(('hw_error', name), STATUS_ERROR, 'bus',
+                            '%s reports hardware error 0x%02x (torque is off)' % (name, error), True)
+        for joint, item, reason in self.bus.write_errors:
+            self.report(STATUS_ERROR, 'bus', 'write of %s to %s refused: %s' % (item, joint, reason))
+        self.bus.write_errors.clear()
+
+    def _module_failed(self, module, exc):
+        """A module that raises is disabled; its joints hold their position under 'none'."""
+        self.report(STATUS_ERROR, module.name, 'process() raised %s: %s; module disabled, its joints hold position'
+                    % (type(exc).__name__, exc))
+        self.enabled.discard(module.name)
+        self.explicitly_enabled.discard(module.name)
+        for joint, owner in self.owner.items():
+            if owner == module.name:
+                self.owner[joint] = NONE
+                self.dxls[joint].goal_position = self.dxls[joint].present_position
+        self.ownership_changed = True
+        try:
+            module.on_module_disable()
+        except Exception:  # its own clean-up failing too changes nothing
+            pass
+
+    def _goal_for(self, joint):
+        """(goal rad, owner name) of a joint this cycle, from its owner or held."""
+        if self.mode == DIRECT_MODE:
+            return self.direct_goals.get(joint, self.dxls[joint].goal_position), NONE
+        owner = self.owner[joint]
+        if owner == NONE:
+            return self.direct_goals.get(joint, self.dxls[joint].goal_position), NONE
+        state = self.modules[owner].result.get(joint)
+        return (state.goal_position if state is not None else self.dxls[joint].goal_position), owner
+
+    def _write(self):
+        ticks = {}
+        gains = {g: {} for g in GAIN_ITEMS}
+        for joint in self.joint_names:
+            goal, owner = self._goal_for(joint)
+            dxl = self.dxls[joint]
+            if not is_finite_number(goal):
+                self._warn_once(('nan', joint), STATUS_ERROR, owner,
+                                'goal of %s is %r: refused, holding %.4f rad' % (joint, goal, dxl.goal_position), True)
+                goal = dxl.goal_position
+            else:
+                self._warn_once(('nan', joint), STATUS_ERROR, owner, '', False)
+            info = self.model.by_name[joint]
+            clamped = info.clamp(goal)
+            self._warn_once(('limit', joint), STATUS_WARN, owner,
+                            'goal of %s %.4f rad is beyond its limits [%.4f, %.4f]: clamped'
+                            % (joint, goal, info.lower, info.upper), clamped != goal)
+            dxl.goal_position = clamped
+            offset = self.offsets[joint] if self.offsets_enabled else 0.0
+            ticks[joint] = int(self.units.rad_to_ticks(clamped + offset))
+            if owner != NONE:
+                state = self.modules[owner].result[joint]
+                for gain in GAIN_ITEMS:
+                    value = int(getattr(state, gain))
+                    if self._written_gains.get((joint, gain), getattr(dxl, gain)) != value:
+                        gains[gain][joint] = value
+        self.bus.sync_write('goal_position', ticks)
+        for gain, per_joint in gains.items():
+            if per_joint:
+                self.bus.sync_write(gain, per_joint)
+                for joint, value in per_joint.items():
+                    self._written_gains[(joint, gain)] = value
+
+    # ----------------------------------------------------------------- ownership
+    def present_modules(self):
+        """(joint names, owning module names) as published on present_joint_ctrl_modules."""
+        return list(self.joint_names), [self.owner[j] for j in self.joint_names]
+
+    def set_joint_modules(self, joint_names, module_names):
+        """Give each joint to a module (or 'none'), with the ROBOTIS stop/wait handshake."""
+        joint_names, module_names = list(joint_names), list(module_names)
+        if len(joint_names) != len(module_names):
+            return self._refuse('set_joint_ctrl_modules: %d joint names but %d module names'
+                                % (len(joint_names), len(module_names)))
+        if not joint_names:
+            return self._refuse('set_joint_ctrl_modules: no joints given')
+        new_owner = dict(self._pending[0] if self._pending else self.owner)
+        for joint, module in zip(joint_names, module_names):
+            if joint not in self.dxls:
+                return self._refuse('unknown joint %r' % joint)
+            if module != NONE and module not in self.modules:
+                return self._refuse('unknown module %r' % module)
+            if module != NONE and joint not in self.modules[module].result:
+                return self._refuse('module %s cannot drive %s' % (module, joint))
+            new_owner[joint] = module
+        self._request(new_owner)
+        return True, 'ok'
+
+    def enable_module(self, module_name):
+        """Give a module every joint it can drive (``none`` frees all joints)."""
+        if module_name == NONE:
+            self.explicitly_enabled.clear()
+            self._request({j: NONE for j in self.joint_names})
+            return True, 'ok'
+        if module_name not in self.modules:
+            return self._refuse('unknown module %r' % module_name)
+        new_owner = dict(self._pending[0] if self._pending else self.owner)
+        for joint in self.modules[module_name].result:
+            new_owner[joint] = module_name
+        self.explicitly_enabled.add(module_name)
+        self._request(new_owner)
+        return True, 'ok'
+
+    def _request(self, new_owner):
+        losing = {self.owner[j] for j in self.joint_names if self.owner[j] != new_owner[j] and self.owner[j] != NONE}
+        for name in losing:
+            self.modules[name].stop()
+        self._pending = (new_owner, losing, 0)
+
+    def _advance_ownership(self):
+        if self._pending is None:
+            return
+        new_owner, losing, waited = self._pending
+        running = [n for n in losing if self.modules[n].is_running()]
+        if running and waited * self.control_cycle < self.ownership_timeout:
+            self._pending = (new_owner, losing, waited + 1)
+            return
+        if running:
+            self.report(STATUS_WARN, 'controller', 'modules %s still running after %.1f s: taking their joints'
+                        % (sorted(running), self.ownership_timeout))
+        self._pending = None
+        old_enabled = set(self.enabled)
+        self._switch_operating_modes(new_owner)
+        self.owner = new_owner
+        owning = {m for m in self.owner.values() if m != NONE}
+        self.explicitly_enabled &= owning | {n for n, m in self.modules.items() if not m.result}
+        self.enabled = owning | self.explicitly_enabled
+        for name in sorted(old_enabled - self.enabled):
+            self.modules[name].enabled = False
+            self.modules[name].on_module_disable()
+        for name in [n for n in self.modules if n in self.enabled - old_enabled]:
+            self.modules[name].enabled = True
+            self.modules[name].on_module_enable()
+        self.ownership_changed = True
+        self.report(STATUS_INFO, 'controller', 'joint modules: %s' % _ownership_text(self.owner))
+
+    def _switch_operating_modes(self, new_owner):
+        """A joint given to a module of another control mode: torque off, mode, torque on."""
+        for joint, module in new_owner.items():
+            mode = self.modules[module].control_mode if module != NONE else 'position'
+            old = self.owner[joint]
+            old_mode = self.modules[old].control_mode if old != NONE else 'position'
+            if mode != old_mode:
+                self.bus.write(joint, 'torque_enable', 0)
+                self.bus.write(joint, 'operating_mode', OPERATING_MODE[mode])
+                self.bus.write(joint, 'torque_enable', 1)
+
+    # ----------------------------------------------------------------- other commands
+    def set_control_mode(self, mode):
+        if mode not in (DIRECT_MODE, MOTION_MODE):
+            return self._refuse('unknown control mode %r (%s or %s)' % (mode, DIRECT_MODE, MOTION_MODE))
+        if mode == self.mode:
+            return True, 'ok'
+        if mode == DIRECT_MODE:
+            self.enable_module(NONE)
+            self.direct_goals = {}
+        self.mode = mode
+        self.report(STATUS_INFO, 'controller', 'control mode: %s' % mode)
+        return True, 'ok'
+
+    def set_direct_goals(self, names, positions):
+        """Goals (rad) for joints in direct mode, or for joints owned by 'none'."""
+        names, positions = list(names), list(positions)
+        if len(names) != len(positions):
+            return self._refuse('set_joint_states: %d names but %d positions' % (len(names), len(positions)))
+        accepted = {}
+        for name, value in zip(names, positions):
+            if name not in self.dxls:
+                return self._refuse('set_joint_states: unknown joint %r' % name)
+            if not is_finite_number(value):
+                return self._refuse('set_joint_states: position of %s is %r' % (name, value))
+            if self.mode != DIRECT_MODE and self.owner[name] != NONE:
+                return self._refuse('set_joint_states: %s is owned by %s (not in direct mode)' % (name, self.owner[name]))
+            info = self.model.by_name[name]
+            if info.clamp(value) != value:
+                self.report(STATUS_WARN, 'controller', 'set_joint_states: %s %.4f rad beyond [%.4f, %.4f]: clamped'
+                            % (name, value, info.lower, info.upper))
+            accepted[name] = info.clamp(float(value))
+        self.direct_goals.update(accepted)
+        return True, 'ok'
+
+    def sync_write_item(self, item, joint_names, values):
+        """A raw sync write of one control-table item (SyncWriteItem)."""
+        if len(joint_names) != len(values):
+            return self._refuse('sync_write_item: %d joints but %d values' % (len(joint_names), len(values)))
+        return self._raw_write(item, dict(zip(joint_names, values)))
+
+    def write_control_table(self, joint, start_item, data_length, data):
+        data = bytes(data)
+        if joint not in self.dxls:
+            return self._refuse('write_control_table: unknown joint %r' % joint)
+        if data_length != len(data):
+            return self._refuse('write_control_table: data_length %d but %d bytes' % (data_length, len(data)))
+        table = self.bus.tables[joint]
+        try:
+            item = table.layout.item(start_item)
+            _check_byte_write(table, item, data)
+        except ControlTableError as exc:
+            return self._refuse('write_control_table: %s' % exc)
+        self.bus.write_bytes(joint, start_item, data)
+        return True, 'ok'
+
+    def _raw_write(self, item, per_joint):
+        layout = next(iter(self.bus.tables.values())).layout
+        try:
+            spec = layout.item(item)
+        except ControlTableError as exc:
+            return self._refuse('sync_write_item: %s' % exc)
+        for joint, value in per_joint.items():
+            if joint not in self.dxls:
+                return self._refuse('sync_write_item: unknown joint %r' % joint)
+            if not spec.writable:
+                return self._refuse('sync_write_item: %s is read-only' % item)
+            if not spec.minimum <= int(value) <= spec.maximum:
+                return self._refuse('sync_write_item: %s = %d for %s is outside [%d, %d]'
+                                    % (item, value, joint, spec.minimum, spec.maximum))
+        self.bus.sync_write(item, {j: int(v) for j, v in per_joint.items()})
+        return True, 'ok'
+
+    def load_offsets(self, path):
+        """Offsets (rad) from a YAML file: ``offset: {joint: rad}``, as ROBOTIS' offset file."""
+        try:
+            with open(path) as f:
+                data = yaml.safe_load(f) or {}
+            offsets = data.get('offset', data)
+            if not isinstance(offsets, dict):
+                raise ValueError('no "offset" mapping')
+            parsed = {}
+            for joint, value in offsets.items():
+                if joint not in self.dxls:
+                    raise ValueError('unknown joint %r' % joint)
+                if not is_finite_number(value) or abs(float(value)) > math.pi:
+                    raise ValueError('offset of %s is %r' % (joint, value))
+                parsed[joint] = float(value)
+        except (OSError, ValueError, yaml.YAMLError) as exc:
+            return self._refuse('load_offset %s: %s' % (path, exc))
+        self.offsets = {n: parsed.get(n, 0.0) for n in self.joint_names}
+        self.report(STATUS_INFO, 'controller', 'offsets loaded from %s (%d joints)' % (path, len(parsed)))
+        return True, 'ok'
+
+    def enable_offsets(self, enable):
+        self.offsets_enabled = bool(enable)
+        self.report(STATUS_INFO, 'controller', 'offsets %s' % ('enabled' if enable else 'disabled'))
+        return True, 'ok'
+
+    def _refuse(self, reason):
+        self.report(STATUS_ERROR, 'controller', reason)
+        return False, reason
+
+
+def _check_byte_write(table, item, data):
+    """Refuse a WriteControlTable that would not land on whole, writable items."""
+    address, end = item.address, item.address + len(data)
+    while address < end:
+        current = table.layout.item_at(address)
+        if not current.writable:
+            raise ControlTableError('%s is read-only' % current.name)
+        if address + current.size > end:
+            raise ControlTableError('%d bytes do not cover %s' % (len(data), current.name))
+        address += current.size
+        while address < end and address not in table.layout.by_address:
+            address += 1
+
+
+def _ownership_text(owner):
+    by_module = {}
+    for joint, module in owner.items():
+        by_module.setdefault(module, []).append(joint)
+    return '; '.join('%s: %d joints' % (m, len(j)) for m, j in sorted(by_module.items()))
+

@@ -1,0 +1,113 @@
+"""The manager loop: clock -> controller cycle -> hardware (bus) cycle -> statistics.
+
+Commands from other threads (ROS callbacks) go through ``submit``: they run at the start of
+the next cycle, in the loop's thread, so modules never see concurrent changes. The OpenCR's
+IMU reaches the controller one cycle late, as over the real bus. With the hardware in its own
+process (hardware/process.py) the 'hardware' stage only sends the cycle; the physics then runs
+while this process publishes, and the next cycle's read waits for it.
+"""
+import queue
+import threading
+import time
+
+from op3_manager.framework.clock import LockstepClock, RealTimeClock
+from op3_manager.framework.controller import Controller
+from op3_manager.framework.registry import build_motion_modules, build_sensor_modules
+from op3_manager.framework.timing import TimingStats
+
+
+class Command:
+    """A call to run in the loop thread; ``wait`` blocks the caller until it ran."""
+
+    def __init__(self, fn):
+        self.fn = fn
+        self.done = threading.Event()
+        self.result = None
+
+    def wait(self, timeout):
+        if not self.done.wait(timeout):
+            return False, 'the manager did not run the command within %.1f s' % timeout
+        return self.result
+
+
+class Manager:
+    def __init__(self, model, hardware, manager_cfg, clock=None):
+        period = float(manager_cfg['control_cycle_ms']) / 1000.0
+        self.period = period
+        self.model = model
+        self.hardware = hardware
+        motion = build_motion_modules(manager_cfg.get('motion_modules'))
+        sensors = build_sensor_modules(manager_cfg.get('sensor_modules'))
+        self.controller = Controller(model, hardware.bus, hardware.servos.units, motion, sensors, period,
+                                     float(manager_cfg.get('ownership_timeout', 3.0)))
+        if clock is None:
+            if manager_cfg.get('realtime', False):
+                rt = manager_cfg.get('realtime_clock', {})
+                clock = RealTimeClock(period, spin=float(rt.get('spin', 0.0003)),
+                                      overrun_threshold=float(rt.get('overrun_threshold', 0.0001)),
+                                      overrun_reset=float(rt.get('overrun_reset', 0.003)))
+            else:
+                clock = LockstepClock(period, float(manager_cfg.get('real_time_factor', 0.0)))
+        self.clock = clock
+        self.stats = TimingStats(period)
+        self.commands = queue.Queue()
+        self.imu = None
+        self.cycle_index = 0
+        self.now = 0.0
+        self.last_stages = {}
+
+    def _read_imu(self):
+        world = self.hardware.world
+        return world.imu() if hasattr(world, 'imu') else None
+
+    def sensors_in(self):
+        """The OpenCR's readings (as sensor items) from the end of the previous cycle."""
+        if self.imu is None:
+            return {}
+        g, a = self.imu['gyro'], self.imu['acc']
+        q = self.imu['orientation']
+        return {'gyro_x': g[0], 'gyro_y': g[1], 'gyro_z': g[2], 'acc_x': a[0], 'acc_y': a[1], 'acc_z': a[2],
+                'imu_qx': q[0], 'imu_qy': q[1], 'imu_qz': q[2], 'imu_qw': q[3]}
+
+    def submit(self, fn):
+        """Run fn() at the start of the next cycle; returns a Command to wait on."""
+        command = Command(fn)
+        self.commands.put(command)
+        return command
+
+    def _run_commands(self):
+        while True:
+            try:
+                command = self.commands.get_nowait()
+            except queue.Empty:
+                return
+            try:
+                command.result = command.fn()
+            except Exception as exc:  # a bad command must not stop the loop
+                command.result = (False, 'command failed: %r' % exc)
+            command.done.set()
+
+    def step(self, publish=None):
+        """One control cycle; ``publish`` (optional) runs after the hardware step and is timed
+        as the 'publish' stage. Returns the cycle's CycleTiming."""
+        timing = self.clock.wait()
+        self.now = timing.now
+        t0 = time.perf_counter()
+        self._run_commands()
+        self.imu = self._read_imu()  # what the OpenCR sent with last cycle's bulk read
+        self.controller.process(self.sensors_in())
+        t1 = time.perf_counter()
+        self.hardware.bus.cycle(self.period)  # may run on in the hardware process while we publish
+        t2 = time.perf_counter()
+        if publish is not None:
+            publish(self)
+        t3 = time.perf_counter()
+        stages = dict(self.controller.stage_times)
+        stages['controller'] = t1 - t0
+        stages['hardware'] = t2 - t1
+        stages['publish'] = t3 - t2
+        stages['cycle'] = t3 - t0
+        self.last_stages = stages
+        self.stats.record(timing, stages, self.controller.module_times, self.hardware.bus.stats.last_cycle_bus_time)
+        self.cycle_index += 1
+        return timing

@@ -1,0 +1,175 @@
+"""The simulated hardware in a process of its own, so that physics and the manager overlap.
+
+The one-cycle pipeline of the bus makes this exact, not an approximation: the physics of
+cycle k runs with the goals written in cycle k-1, and what it samples is read only in cycle
+k+1; so while the hardware process steps cycle k, the manager publishes and computes. On the
+real OP3 the bus transfer overlaps the sleep in the same way.
+
+``HardwareProcess`` offers what the manager uses of ``Hardware`` (a ``bus`` with bulk_read,
+sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``servos.units``; a
+``world`` with imu() and ground_truth()) and forwards any other world call (push, contacts...)
+as a synchronous request. Inputs and outputs are plain Python data, pickled over a pipe.
+"""
+import multiprocessing as mp
+
+from op3_manager.hardware.bus import BulkRead, BusStats
+from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
+from op3_manager.hardware.robot import load_device
+from op3_manager.hardware.units import Units
+
+
+def ground_truth(world):
+    """One cycle's ground truth from the PyBullet world (world frame, SI units)."""
+    contacts = world.contacts()
+    return {
+        'time': world.time,
+        'torso_pose': world.torso_pose(),
+        'torso_twist': world.torso_twist(),
+        'sole_poses': {side: world.sole_pose(side) for side in ('left', 'right')},
+        'feet': world.foot_wrenches(contacts),
+        'zmp': world.zmp(contacts),
+        'non_sole_contacts': world.non_sole_ground_contacts(contacts),
+        'normal_force': sum(c[2] for c in contacts),
+    }
+
+
+def _serve(conn, model_config, hw_cfg, backend, initial_q):
+    from op3_manager.hardware.factory import build_hardware
+    from op3_manager.robot.model import RobotModel
+    model = RobotModel.load(model_config)
+    hw = build_hardware(model, hw_cfg, backend=backend, initial_q=initial_q, gui=hw_cfg['world'].get('gui', False))
+    bus, world = hw.bus, hw.world
+    has_truth = hasattr(world, 'contacts')
+
+    def reply():
+        read = bus.bulk_read()
+        errors, bus.write_errors = list(bus.write_errors), []
+        return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
+                'imu': world.imu() if hasattr(world, 'imu') else None,
+                'truth': ground_truth(world) if has_truth else None}
+    conn.send(('ready', reply()))
+    while True:
+        kind, payload = conn.recv()
+        if kind == 'cycle':
+            writes, period = payload
+            for method, args in writes:
+                getattr(bus, method)(*args)
+            bus.cycle(period)
+            conn.send(('cycle', reply()))
+        elif kind == 'call':
+            name, args, kwargs = payload
+            try:
+                conn.send(('call', (True, getattr(world, name)(*args, **kwargs))))
+            except Exception as exc:  # sent back to the caller, raised there
+                conn.send(('call', (False, exc)))
+        elif kind == 'close':
+            hw.close()
+            conn.send(('closed', None))
+            return
+
+
+class _Tables(dict):
+    """Control tables with the layout only (for validation in the manager's process)."""
+
+
+class ProcessBus:
+    """The manager-side bus: writes are queued locally and shipped with the cycle request."""
+
+    def __init__(self, owner, tables):
+        self._owner = owner
+        self.tables = tables
+        self._writes = []
+        self.write_errors = []
+        self.stats = BusStats()
+
+    def sync_write(self, item, values):
+        self._writes.append(('sync_write', (item, dict(values))))
+
+    def write(self, joint, item, value):
+        self._writes.append(('write', (joint, item, int(value))))
+
+    def write_bytes(self, joint, start_item, data):
+        self._writes.append(('write_bytes', (joint, start_item, bytes(data))))
+
+    def bulk_read(self):
+        values, lost, errors = self._owner.latest()['read']
+        return BulkRead(values=values, lost=lost, errors=errors)
+
+    def cycle(self, period):
+        writes, self._writes = self._writes, []
+        self._owner.start_cycle(writes, period)
+
+
+class ProcessWorld:
+    """The manager-side world: the latest IMU and ground truth, other calls forwarded."""
+
+    def __init__(self, owner):
+        self._owner = owner
+
+    def imu(self):
+        return self._owner.latest()['imu']
+
+    def ground_truth(self):
+        return self._owner.latest()['truth']
+
+    def __getattr__(self, name):
+        return lambda *args, **kwargs: self._owner.call(name, args, kwargs)
+
+
+class _Servos:
+    def __init__(self, units):
+        self.units = units
+
+
+class HardwareProcess:
+    def __init__(self, model, hw_cfg, backend='pybullet', initial_q=None):
+        device = load_device(hw_cfg['servo'])
+        layout = ControlTableLayout(device['control_table'])
+        tables = _Tables({j.name: ControlTable(layout, {'ID': j.dxl_id}) for j in model.joints})
+        ctx = mp.get_context('spawn')
+        self._conn, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_serve, args=(child, model.config, hw_cfg, backend, initial_q), daemon=True)
+        self._proc.start()
+        self._pending = False
+        kind, self._latest = self._conn.recv()
+        if kind != 'ready':
+            raise RuntimeError('the hardware process did not start')
+        self.bus = ProcessBus(self, tables)
+        self.servos = _Servos(Units(device))
+        self.world = ProcessWorld(self)
+
+    def start_cycle(self, writes, period):
+        self.latest()  # one cycle in flight at a time
+        self._conn.send(('cycle', (writes, period)))
+        self._pending = True
+
+    def latest(self):
+        """The reply of the last cycle (waits for it if the cycle is still running)."""
+        if self._pending:
+            _, self._latest = self._conn.recv()
+            self._pending = False
+            self.bus.write_errors.extend(self._latest['write_errors'])
+            self._latest['write_errors'] = []
+            for key, value in self._latest['stats'].items():
+                setattr(self.bus.stats, key, value)
+        return self._latest
+
+    def call(self, name, args, kwargs):
+        self.latest()
+        self._conn.send(('call', (name, args, kwargs)))
+        _, (ok, value) = self._conn.recv()
+        if not ok:
+            raise value
+        return value
+
+    def close(self):
+        if self._proc.is_alive():
+            try:
+                self.latest()
+                self._conn.send(('close', None))
+                self._conn.recv()
+            except (EOFError, OSError):
+                pass
+            self._proc.join(5.0)
+        if self._proc.is_alive():
+            self._proc.terminate()

@@ -1,0 +1,204 @@
+"""The op3_manager node: the manager loop with the simulated OP3, behind the ROBOTIS topics.
+
+Private parameters (besides the YAML sections loaded by the launch file as ~manager, ~ros,
+~hardware, ~robot): gui (bool), realtime (bool), control_cycle_ms (int), real_time_factor,
+duration (s of manager time; 0 = until shutdown), summary_file (JSON written at the end).
+Stamps are the manager's time: simulated time in lockstep (published on /clock), wall time
+in real-time mode.
+"""
+import json
+import math
+import os
+
+import rospy
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Bool, String
+from sensor_msgs.msg import JointState
+
+from op3_manager.framework.manager import Manager
+from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO
+from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
+from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
+from op3_manager.robot.model import RobotModel
+from op3_manager.ros import conversions as conv
+from op3_manager.ros.params import load_section, private
+from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
+                             SetJointModuleResponse, SetModule, SetModuleResponse)
+
+LOG = {1: rospy.loginfo, 2: rospy.logwarn, 3: rospy.logerr}
+
+
+class ManagerNode:
+    def __init__(self):
+        self.manager_cfg = load_section('manager.yaml', 'manager', '~manager')
+        self.ros_cfg = load_section('manager.yaml', 'ros', '~ros')
+        for key in ('realtime', 'control_cycle_ms', 'real_time_factor'):
+            if rospy.has_param('~' + key):
+                self.manager_cfg[key] = rospy.get_param('~' + key)
+        hw_cfg = load_hardware_config(rospy.get_param('~hardware', {}))
+        robot_cfg = load_section('robot.yaml', 'robot', '~robot')
+        self.model = RobotModel.load(robot_cfg)
+        hw_cfg['world']['gui'] = bool(private('gui', hw_cfg['world'].get('gui', False)))
+        if self.manager_cfg.get('hardware_process', True):
+            self.hardware = build_hardware_process(self.model, hw_cfg)
+        else:
+            self.hardware = build_hardware(self.model, hw_cfg)
+        self.manager = Manager(self.model, self.hardware, self.manager_cfg)
+        self.controller = self.manager.controller
+        self.lockstep = self.manager.clock.lockstep
+        self.duration = float(private('duration', 0.0))
+        self.summary_file = private('summary_file', '')
+        topics = self.ros_cfg['topics']
+        self.frame_id = self.ros_cfg['frame_id']
+        self.imu_frame = self.ros_cfg['imu_frame_id']
+        self.timeout = float(self.ros_cfg['command_timeout'])
+        self.pub = {
+            'present': rospy.Publisher(topics['present_joint_states'], JointState, queue_size=10),
+            'goal': rospy.Publisher(topics['goal_joint_states'], JointState, queue_size=10),
+            'joint_states': rospy.Publisher(topics['joint_states'], JointState, queue_size=10),
+            'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10, latch=True),
+            'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
+            'imu': rospy.Publisher(topics['imu'], conv.Imu, queue_size=10),
+            'diagnostics': rospy.Publisher(topics['diagnostics'], conv.DiagnosticArray, queue_size=10),
+        }
+        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=10) if self.lockstep else None
+        self._subscribe(topics)
+        self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
+        self._ini_pose_at = float(self.manager_cfg.get('ini_pose_delay', 0.5)) if self.manager_cfg.get('ini_pose_at_start') else None
+        self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
+                    % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
+                       list(self.controller.modules)))
+
+    # ----------------------------------------------------------------- interface
+    def _subscribe(self, topics):
+        c = self.controller
+        sub = rospy.Subscriber
+        sub(topics['enable_ctrl_module'], String, lambda m: self.command(lambda: c.enable_module(m.data)))
+        sub(topics['set_joint_ctrl_modules'], JointCtrlModule,
+            lambda m: self.command(lambda: c.set_joint_modules(m.joint_name, m.module_name)))
+        sub(topics['set_control_mode'], String, lambda m: self.command(lambda: c.set_control_mode(m.data)))
+        sub(topics['set_joint_states'], JointState, self._on_set_joint_states)
+        sub(topics['sync_write_item'], SyncWriteItem,
+            lambda m: self.command(lambda: c.sync_write_item(m.item_name, list(m.joint_name), list(m.value))))
+        sub(topics['write_control_table'], WriteControlTable,
+            lambda m: self.command(lambda: c.write_control_table(m.joint_name, m.start_item_name, m.data_length,
+                                                                 bytes(m.data))))
+        sub(topics['enable_offset'], Bool, lambda m: self.command(lambda: c.enable_offsets(m.data)))
+        sub(topics['ini_pose'], String, lambda m: self.command(lambda: self._base_pose(m.data)))
+        rospy.Service(topics['get_present_joint_ctrl_modules'], GetJointModule, self._srv_get_modules)
+        rospy.Service(topics['set_present_joint_ctrl_modules'], SetJointModule,
+                      lambda r: SetJointModuleResponse(self.call(lambda: c.set_joint_modules(r.joint_name, r.module_name))))
+        rospy.Service(topics['set_present_ctrl_modules'], SetModule,
+                      lambda r: SetModuleResponse(self.call(lambda: c.enable_module(r.module_name))))
+        rospy.Service(topics['load_offset'], LoadOffset,
+                      lambda r: LoadOffsetResponse(self.call(lambda: c.load_offsets(r.file_path))))
+
+    def command(self, fn):
+        """A topic command: run in the loop, no answer to wait for."""
+        self.manager.submit(fn)
+
+    def call(self, fn):
+        """A service request: run in the loop and wait for its (ok, reason)."""
+        ok, _ = self.manager.submit(fn).wait(self.timeout)
+        return bool(ok)
+
+    def _on_set_joint_states(self, msg):
+        if len(msg.position) != len(msg.name):
+            self.command(lambda: self.controller._refuse('set_joint_states: %d names but %d positions'
+                                                         % (len(msg.name), len(msg.position))))
+            return
+        self.command(lambda: self.controller.set_direct_goals(list(msg.name), list(msg.position)))
+
+    def _srv_get_modules(self, req):
+        names = list(req.joint_name) or list(self.controller.joint_names)
+        owner = dict(self.controller.owner)
+        unknown = [n for n in names if n not in owner]
+        if unknown:
+            self.command(lambda: self.controller._refuse('get_present_joint_ctrl_modules: unknown joints %s' % unknown))
+        known = [n for n in names if n in owner]
+        return GetJointModuleResponse(known, [owner[n] for n in known])
+
+    def _base_pose(self, pose):
+        base = next((m for m in self.controller.modules.values() if m.name == 'base_module'), None)
+        if base is None:
+            return self.controller._refuse('ini_pose: no base_module is configured')
+        try:
+            text = base.handle_command(pose)
+        except ValueError as exc:
+            return self.controller._refuse('base_module: %s' % exc)
+        self.controller.enable_module(base.name)
+        self.controller.report(STATUS_INFO, base.name, text)
+        return True, 'ok'
+
+    def report(self, level, module, text):
+        self.controller.report(level, module, text)
+
+    # ----------------------------------------------------------------- loop
+    def stamp(self):
+        return rospy.Time.from_sec(self.manager.now) if self.lockstep else rospy.Time.now()
+
+    def publish(self, manager):
+        stamp = self.stamp()
+        if self.clock_pub is not None:
+            self.clock_pub.publish(Clock(clock=stamp))
+        c = self.controller
+        names = c.joint_names
+        present = [c.dxls[n].present_position for n in names]
+        velocity = [c.dxls[n].present_velocity for n in names]
+        effort = [c.dxls[n].present_torque for n in names]
+        goal = [c.dxls[n].goal_position for n in names]
+        self.pub['present'].publish(conv.joint_state(stamp, names, present, velocity, effort, self.frame_id))
+        self.pub['goal'].publish(conv.joint_state(stamp, names, goal, frame_id=self.frame_id))
+        self.pub['joint_states'].publish(conv.joint_state(stamp, names, present, velocity, effort))
+        if manager.imu is not None:
+            self.pub['imu'].publish(conv.imu_msg(stamp, manager.imu, self.imu_frame))
+        if c.ownership_changed:
+            joints, modules = c.present_modules()
+            self.pub['modules'].publish(JointCtrlModule(joint_name=joints, module_name=modules))
+            c.ownership_changed = False
+        for level, module, text in c.drain_statuses():
+            if text:
+                self.pub['status'].publish(conv.status_msg(stamp, level, module, text))
+                LOG.get(level, rospy.loginfo)('[%s] %s' % (module, text))
+        if manager.now >= self._next_diagnostics:
+            self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
+            self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
+
+    def spin(self):
+        while not rospy.is_shutdown():
+            if self.duration > 0 and self.manager.now >= self.duration:
+                break
+            if self._ini_pose_at is not None and self.manager.now >= self._ini_pose_at:
+                self._ini_pose_at = None
+                self.command(lambda: self._base_pose('ini_pose'))
+            self.manager.step(self.publish)
+        self.finish()
+
+    def finish(self):
+        summary = self.manager.stats.summary()
+        rospy.loginfo('op3_manager timing over %d cycles: period mean %.3f ms (min %.3f, max %.3f, p99 %.3f), '
+                      'jitter %.3f ms, deadline error p99 %.3f ms, overruns %d, skipped %d, bus %.2f ms/cycle, '
+                      'cycle compute p50 %.3f ms p99 %.3f ms'
+                      % (summary['cycles'], summary['period_ms']['mean'], summary['period_ms']['min'],
+                         summary['period_ms']['max'], summary['period_ms']['p99'], summary['jitter_ms'],
+                         summary['deadline_error_ms']['p99'], summary['overruns'], summary['skipped_cycles'],
+                         summary['bus_time_ms']['mean'], summary['stages_ms'].get('cycle', {}).get('p50', math.nan),
+                         summary['stages_ms'].get('cycle', {}).get('p99', math.nan)))
+        for name, figures in sorted(summary['modules_ms'].items()):
+            rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms' % (name, figures['mean'], figures['p99'], figures['max']))
+        if self.summary_file:
+            os.makedirs(os.path.dirname(os.path.abspath(self.summary_file)), exist_ok=True)
+            with open(self.summary_file, 'w') as f:
+                json.dump({'timing': summary, 'bus': vars(self.hardware.bus.stats)}, f, indent=2, default=str)
+        self.hardware.close()
+
+
+def main():
+    rospy.init_node('op3_manager')
+    try:
+        node = ManagerNode()
+    except Exception as exc:
+        rospy.logfatal('op3_manager cannot start: %s' % exc)
+        raise
+    rospy.on_shutdown(lambda: None)
+    node.spin()

@@ -1,0 +1,60 @@
+"""Helpers for the rostest nodes: wait for messages, collect them, watch /robotis/status."""
+import threading
+import time
+
+import rospy
+
+from op3_manager.msg import StatusMsg
+
+
+class Collector:
+    """Keeps every message of a topic (thread-safe), with wall-clock arrival times."""
+
+    def __init__(self, topic, msg_type):
+        self.messages = []
+        self.arrivals = []
+        self.lock = threading.Lock()
+        self.sub = rospy.Subscriber(topic, msg_type, self._on, queue_size=1000)
+
+    def _on(self, msg):
+        with self.lock:
+            self.messages.append(msg)
+            self.arrivals.append(time.monotonic())
+
+    def count(self):
+        with self.lock:
+            return len(self.messages)
+
+    def last(self):
+        with self.lock:
+            return self.messages[-1] if self.messages else None
+
+    def since(self, index):
+        with self.lock:
+            return list(self.messages[index:])
+
+    def wait_for(self, predicate, timeout, start=0):
+        """The first message (after index start) for which predicate holds, or None."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            for msg in self.since(start):
+                if predicate(msg):
+                    return msg
+            time.sleep(0.01)
+        return None
+
+    def wait_count(self, n, timeout):
+        deadline = time.monotonic() + timeout
+        while self.count() < n and time.monotonic() < deadline and not rospy.is_shutdown():
+            time.sleep(0.01)
+        return self.count() >= n
+
+
+class StatusWatcher(Collector):
+    """/robotis/status: wait for a report of a level whose text contains a phrase."""
+
+    def __init__(self, topic='/robotis/status'):
+        super().__init__(topic, StatusMsg)
+
+    def wait_for_text(self, level, phrase, timeout=10.0, start=0):
+        return self.wait_for(lambda m: m.type == level and phrase in m.status_msg, timeout, start)

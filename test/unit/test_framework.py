@@ -1,0 +1,256 @@
+"""The framework: controller cycle, ownership handshake, bad input, offsets, clocks (no ROS)."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+from op3_manager.framework.clock import LockstepClock, RealTimeClock
+from op3_manager.framework.controller import DIRECT_MODE, MOTION_MODE, Controller
+from op3_manager.framework.module import STATUS_ERROR, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.framework.registry import ModuleConfigError, build_motion_modules
+from op3_manager.hardware.factory import build_hardware, load_hardware_config
+
+CYCLE = 0.008
+
+
+class Recorder(MotionModule):
+    """Drives the given joints to fixed goals; records its calls; can keep running or raise."""
+
+    def __init__(self, name, joints=(), goal=0.1, run_after_stop=0, raise_at=None, log=None):
+        super().__init__(name)
+        self.joints, self.goal = list(joints), goal
+        self.run_after_stop, self.raise_at = run_after_stop, raise_at
+        self.log = log if log is not None else []
+        self.calls = 0
+        self.stopping = None
+
+    def initialize(self, control_cycle_ms, robot):
+        super().initialize(control_cycle_ms, robot)
+        self.result = {j: DynamixelState() for j in self.joints}
+
+    def process(self, dxls, sensors):
+        self.calls += 1
+        self.log.append(self.name)
+        if self.raise_at is not None and self.calls >= self.raise_at:
+            raise RuntimeError('boom')
+        for state in self.result.values():
+            state.goal_position = self.goal
+        if self.stopping is not None:
+            self.stopping -= 1
+
+    def stop(self):
+        self.log.append(self.name + '.stop')
+        self.stopping = self.run_after_stop
+
+    def is_running(self):
+        return self.stopping is not None and self.stopping > 0
+
+    def on_module_enable(self):
+        self.log.append(self.name + '.enable')
+
+    def on_module_disable(self):
+        self.log.append(self.name + '.disable')
+
+
+def make(model, modules):
+    hw = build_hardware(model, load_hardware_config(), backend='memory')
+    ctl = Controller(model, hw.bus, hw.servos.units, modules, [], CYCLE)
+    return hw, ctl
+
+
+def cycle(hw, ctl, n=1):
+    for _ in range(n):
+        ctl.process({})
+        hw.bus.cycle(CYCLE)
+
+
+def goal_ticks(hw, joint):
+    return hw.servos.tables[joint].get('goal_position')
+
+
+def test_modules_run_in_registration_order_and_own_their_joints(model):
+    log = []
+    a = Recorder('a', ['r_el', 'l_el'], goal=0.2, log=log)
+    b = Recorder('b', ['r_el', 'head_pan'], goal=-0.3, log=log)
+    hw, ctl = make(model, [a, b])
+    ok, _ = ctl.enable_module('a')
+    assert ok
+    cycle(hw, ctl)  # the flip happens at the start of this cycle
+    ctl.set_joint_modules(['head_pan'], ['b'])
+    cycle(hw, ctl, 3)
+    assert ctl.owner['r_el'] == 'a' and ctl.owner['head_pan'] == 'b' and ctl.owner['r_knee'] == 'none'
+    assert [x for x in log if x in ('a', 'b')][-2:] == ['a', 'b']
+    units = hw.servos.units
+    assert goal_ticks(hw, 'r_el') == units.rad_to_ticks(0.2)
+    assert goal_ticks(hw, 'head_pan') == units.rad_to_ticks(-0.3)
+
+
+def test_none_joints_hold_their_last_goal(model):
+    a = Recorder('a', ['r_el'], goal=0.4)
+    hw, ctl = make(model, [a])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 3)
+    ctl.enable_module('none')
+    cycle(hw, ctl, 3)
+    assert ctl.owner['r_el'] == 'none'
+    assert goal_ticks(hw, 'r_el') == hw.servos.units.rad_to_ticks(0.4)
+
+
+def test_ownership_handshake_waits_for_a_running_module(model):
+    log = []
+    a = Recorder('a', ['r_knee'], run_after_stop=5, log=log)
+    b = Recorder('b', ['r_knee'], log=log)
+    hw, ctl = make(model, [a, b])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 2)
+    ctl.ownership_changed = False
+    ctl.set_joint_modules(['r_knee'], ['b'])
+    assert 'a.stop' in log
+    cycle(hw, ctl, 3)
+    assert ctl.owner['r_knee'] == 'a' and not ctl.ownership_changed  # still waiting
+    cycle(hw, ctl, 4)
+    assert ctl.owner['r_knee'] == 'b' and ctl.ownership_changed
+    assert log.index('a.disable') < log.index('b.enable')
+    assert 'a' not in ctl.enabled and 'b' in ctl.enabled
+
+
+def test_a_module_that_raises_is_disabled_and_its_joints_hold(model):
+    a = Recorder('a', ['l_knee'], goal=0.3, raise_at=4)
+    hw, ctl = make(model, [a])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 6)
+    statuses = ctl.drain_statuses()
+    assert any(level == STATUS_ERROR and module == 'a' and 'raised RuntimeError' in text for level, module, text in statuses)
+    assert 'a' not in ctl.enabled and ctl.owner['l_knee'] == 'none'
+    cycle(hw, ctl, 3)  # still cycling, joint held where it was
+    assert a.calls == 4
+
+
+@pytest.mark.parametrize('bad', [float('nan'), float('inf')])
+def test_non_finite_goals_never_reach_the_bus(model, bad):
+    a = Recorder('a', ['r_hip_yaw'], goal=0.05)
+    hw, ctl = make(model, [a])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 3)
+    before = goal_ticks(hw, 'r_hip_yaw')
+    a.goal = bad
+    cycle(hw, ctl, 3)
+    assert goal_ticks(hw, 'r_hip_yaw') == before
+    texts = [t for level, _, t in ctl.drain_statuses() if level == STATUS_ERROR]
+    assert sum('r_hip_yaw' in t and 'refused' in t for t in texts) == 1  # reported once, not every cycle
+
+
+def test_goals_beyond_limits_are_clamped_with_a_warning(model):
+    a = Recorder('a', ['l_hip_roll'], goal=3.0)
+    hw, ctl = make(model, [a])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 3)
+    upper = model.by_name['l_hip_roll'].upper
+    assert goal_ticks(hw, 'l_hip_roll') == hw.servos.units.rad_to_ticks(upper)
+    assert any(level == STATUS_WARN and 'clamped' in t for level, _, t in ctl.drain_statuses())
+
+
+def test_bad_ownership_requests_are_refused(model):
+    a = Recorder('a', ['r_el'])
+    hw, ctl = make(model, [a])
+    for args, reason in [((['r_el'], ['a', 'a']), 'joint names'), ((['nose'], ['a']), 'unknown joint'),
+                         ((['r_el'], ['ghost']), 'unknown module'), ((['l_el'], ['a']), 'cannot drive')]:
+        ok, text = ctl.set_joint_modules(*args)
+        assert not ok and reason in text
+    ok, text = ctl.enable_module('os.system')
+    assert not ok and 'unknown module' in text
+    ok, text = ctl.set_control_mode('TurboMode')
+    assert not ok and 'unknown control mode' in text
+
+
+def test_direct_control_mode(model):
+    a = Recorder('a', ['r_el'], goal=0.3)
+    hw, ctl = make(model, [a])
+    ctl.enable_module('a')
+    cycle(hw, ctl, 2)
+    assert ctl.set_control_mode(DIRECT_MODE)[0]
+    cycle(hw, ctl, 2)
+    assert ctl.set_direct_goals(['r_el', 'head_tilt'], [-0.2, 0.1])[0]
+    calls = a.calls
+    cycle(hw, ctl, 3)
+    assert a.calls == calls  # modules do not run in direct mode
+    assert goal_ticks(hw, 'r_el') == hw.servos.units.rad_to_ticks(-0.2)
+    assert not ctl.set_direct_goals(['r_el'], [float('nan')])[0]
+    assert not ctl.set_direct_goals(['r_el', 'l_el'], [0.1])[0]
+    assert ctl.set_control_mode(MOTION_MODE)[0]
+
+
+def test_offsets(model, tmp_path):
+    hw, ctl = make(model, [])
+    cycle(hw, ctl, 2)
+    path = tmp_path / 'offset.yaml'
+    path.write_text('offset:\n  r_knee: 0.05\n')
+    assert ctl.load_offsets(str(path))[0]
+    assert ctl.set_direct_goals(['r_knee'], [0.2])[0]
+    cycle(hw, ctl, 2)
+    assert goal_ticks(hw, 'r_knee') == hw.servos.units.rad_to_ticks(0.2)
+    assert ctl.enable_offsets(True)[0]
+    cycle(hw, ctl, 2)
+    assert goal_ticks(hw, 'r_knee') == hw.servos.units.rad_to_ticks(0.25)
+    assert not ctl.load_offsets(str(tmp_path / 'missing.yaml'))[0]
+    path.write_text('offset:\n  knee_of_a_stranger: 0.1\n')
+    assert not ctl.load_offsets(str(path))[0]
+
+
+def test_raw_writes_are_validated(model):
+    hw, ctl = make(model, [])
+    assert ctl.sync_write_item('position_p_gain', ['r_el', 'l_el'], [700, 700])[0]
+    assert not ctl.sync_write_item('position_p_gain', ['r_el'], [700, 1])[0]
+    assert not ctl.sync_write_item('warp_drive', ['r_el'], [1])[0]
+    assert not ctl.sync_write_item('present_position', ['r_el'], [1])[0]
+    assert not ctl.sync_write_item('position_p_gain', ['r_el'], [99999])[0]
+    assert ctl.write_control_table('l_el', 'position_p_gain', 2, [0x20, 0x03])[0]
+    assert not ctl.write_control_table('l_el', 'position_p_gain', 3, [0x20, 0x03])[0]
+    assert not ctl.write_control_table('l_el', 'present_position', 4, [0, 0, 0, 0])[0]
+    cycle(hw, ctl, 2)
+    assert hw.servos.tables['r_el'].get('position_p_gain') == 700
+    assert hw.servos.tables['l_el'].get('position_p_gain') == 800
+
+
+def test_registry_loads_only_configured_classes():
+    modules = build_motion_modules([{'name': 'base_module', 'module': 'op3_manager.modules.base:BaseModule',
+                                     'params': {'move_time': 2.0}}])
+    assert modules[0].move_time == 2.0
+    for bad in ([{'name': 'x', 'module': 'op3_manager.modules.base'}],
+                [{'name': 'x', 'module': 'collections:OrderedDict'}],
+                [{'name': 'x', 'module': 'op3_manager.modules.nothing:Thing'}],
+                [{'name': 'none', 'module': 'op3_manager.modules.base:BaseModule'}]):
+        with pytest.raises(ModuleConfigError):
+            build_motion_modules(bad)
+
+
+def test_base_module_reaches_the_init_pose(model):
+    base = build_motion_modules([{'name': 'base_module', 'module': 'op3_manager.modules.base:BaseModule',
+                                  'params': {'move_time': 1.0}}])[0]
+    hw, ctl = make(model, [base])
+    ctl.enable_module('base_module')
+    base.handle_command('ini_pose')
+    cycle(hw, ctl, int(1.6 / CYCLE))
+    q, _ = hw.world.joint_states()
+    assert np.abs(q - model.init_pose()).max() < math.radians(0.5)
+    assert not base.is_running()
+    with pytest.raises(ValueError):
+        base.handle_command('moonwalk')
+
+
+def test_lockstep_clock_advances_exactly():
+    clock = LockstepClock(CYCLE)
+    times = [clock.wait().now for _ in range(1000)]
+    assert times[-1] == pytest.approx(1000 * CYCLE, abs=1e-12)
+    assert np.allclose(np.diff(times), CYCLE)
+
+
+def test_realtime_clock_overrun_resets_the_deadline():
+    clock = RealTimeClock(CYCLE, overrun_reset=0.003)
+    clock.wait()
+    time.sleep(0.03)  # a 30 ms stall: three and a bit cycles late
+    late = clock.wait()
+    assert late.overrun and late.skipped >= 2
+    after = clock.wait()  # the next deadline is now + 3 ms, then on the 8 ms grid again
+    assert not after.overrun
