@@ -10,6 +10,7 @@ setup(**generate_distutils_setup(
         'op3_manager.framework',
         'op3_manager.modules',
         'op3_manager.ros',
+        'op3_manager.tools',
     ],
     package_dir={'': '.'},
 ))

@@ -54,6 +54,7 @@ class Manager:
         self.imu = None
         self.cycle_index = 0
         self.now = 0.0
+        self.wake_wall = time.time()
         self.last_stages = {}
 
     def _read_imu(self):
@@ -92,6 +93,7 @@ class Manager:
         as the 'publish' stage. Returns the cycle's CycleTiming."""
         timing = self.clock.wait()
         self.now = timing.now
+        self.wake_wall = time.time()  # the cycle's wake-up, on the wall clock (real-time stamps)
         t0 = time.perf_counter()
         self._run_commands()
         self.imu = self._read_imu()  # what the OpenCR sent with last cycle's bulk read

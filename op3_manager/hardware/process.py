@@ -34,6 +34,8 @@ def ground_truth(world):
 
 
 def _serve(conn, model_config, hw_cfg, backend, initial_q):
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the manager decides when this process ends
     from op3_manager.hardware.factory import build_hardware
     from op3_manager.robot.model import RobotModel
     model = RobotModel.load(model_config)

@@ -3,12 +3,13 @@
 Private parameters (besides the YAML sections loaded by the launch file as ~manager, ~ros,
 ~hardware, ~robot): gui (bool), realtime (bool), control_cycle_ms (int), real_time_factor,
 duration (s of manager time; 0 = until shutdown), summary_file (JSON written at the end).
-Stamps are the manager's time: simulated time in lockstep (published on /clock), wall time
-in real-time mode.
+Stamps are the manager's time: simulated time in lockstep (published on /clock); in real-time
+mode the wall-clock time at which the cycle woke up (so stamps show the loop's own jitter).
 """
 import json
 import math
 import os
+import sys
 
 import rospy
 from rosgraph_msgs.msg import Clock
@@ -135,7 +136,7 @@ class ManagerNode:
 
     # ----------------------------------------------------------------- loop
     def stamp(self):
-        return rospy.Time.from_sec(self.manager.now) if self.lockstep else rospy.Time.now()
+        return rospy.Time.from_sec(self.manager.now if self.lockstep else self.manager.wake_wall)
 
     def publish(self, manager):
         stamp = self.stamp()
@@ -195,6 +196,9 @@ class ManagerNode:
 
 def main():
     rospy.init_node('op3_manager')
+    # rospy's publisher threads share the GIL with the loop; Python's default 5 ms switch
+    # interval would let one of them hold the loop past its deadline
+    sys.setswitchinterval(float(rospy.get_param('~gil_switch_interval', 0.0005)))
     try:
         node = ManagerNode()
     except Exception as exc:

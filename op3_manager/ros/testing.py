@@ -1,6 +1,9 @@
 """Helpers for the rostest nodes: wait for messages, collect them, watch /robotis/status."""
+import sys
 import threading
 import time
+import unittest
+import xml.etree.ElementTree as ET
 
 import rospy
 
@@ -58,3 +61,32 @@ class StatusWatcher(Collector):
 
     def wait_for_text(self, level, phrase, timeout=10.0, start=0):
         return self.wait_for(lambda m: m.type == level and phrase in m.status_msg, timeout, start)
+
+
+def run_rostest_case(package, name, case):
+    """Run a unittest case as a rostest node, writing JUnit XML that keeps skips as skips
+    (rosunit's own writer records a skipped test as passed)."""
+    path = None
+    for arg in sys.argv:
+        if arg.startswith('--gtest_output=xml:'):
+            path = arg[len('--gtest_output=xml:'):]
+    result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(
+        unittest.defaultTestLoader.loadTestsFromTestCase(case))
+    if path:
+        suite = ET.Element('testsuite', name='%s.%s' % (package, name), tests=str(result.testsRun),
+                           failures=str(len(result.failures)), errors=str(len(result.errors)),
+                           skipped=str(len(result.skipped)))
+        outcome = {}
+        for test, text in result.failures:
+            outcome[test.id()] = ('failure', text)
+        for test, text in result.errors:
+            outcome[test.id()] = ('error', text)
+        for test, text in result.skipped:
+            outcome[test.id()] = ('skipped', text)
+        for test in unittest.defaultTestLoader.loadTestsFromTestCase(case):
+            element = ET.SubElement(suite, 'testcase', classname=case.__name__, name=test.id().split('.')[-1])
+            if test.id() in outcome:
+                kind, text = outcome[test.id()]
+                ET.SubElement(element, kind, message=text[:200]).text = text
+        ET.ElementTree(suite).write(path, encoding='utf-8', xml_declaration=True)
+    sys.exit(0 if result.wasSuccessful() else 1)

@@ -11,14 +11,13 @@ import time
 import unittest
 
 import rospy
-import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool, String
 
 from op3_manager.msg import JointCtrlModule, StatusMsg
-from op3_manager.ros.testing import Collector, StatusWatcher
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
 from op3_manager.srv import GetJointModule, LoadOffset, SetJointModule, SetModule
 
 CYCLE = 0.008
@@ -126,4 +125,4 @@ class ManagerInterface(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_manager_interface')
-    rostest.rosrun('op3_manager', 'test_manager_interface', ManagerInterface)
+    run_rostest_case('op3_manager', 'test_manager_interface', ManagerInterface)

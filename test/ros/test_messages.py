@@ -8,10 +8,10 @@ import threading
 import unittest
 
 import rospy
-import rostest
 from std_msgs.msg import Header
 
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
+from op3_manager.ros.testing import run_rostest_case
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse,
                              SetJointModule, SetJointModuleResponse, SetModule, SetModuleResponse)
 
@@ -87,4 +87,4 @@ class MessageRoundTrip(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_messages')
-    rostest.rosrun('op3_manager', 'test_messages', MessageRoundTrip)
+    run_rostest_case('op3_manager', 'test_messages', MessageRoundTrip)

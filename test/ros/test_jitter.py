@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""rostest node: the real-time manager's period from header stamps of present_joint_states.
+
+Each stamp is the wall time at which a cycle woke up; the period error is |consecutive stamp
+difference - 8 ms|. Prints p50 / p99 / max. The median and the mean period are asserted. The p99
+bound (1 ms) is asserted when this machine can meet it at all: an idle loop with the same clock
+policy is measured right after, and if *its* p99 is already over the bound (a virtual machine
+that stalls its vCPU), the check is reported as skipped with both figures (the results file
+records the skip, so the closing line counts it), never as passed.
+"""
+import time
+import unittest
+
+import numpy as np
+import rospy
+from sensor_msgs.msg import JointState
+
+from op3_manager.framework.platform_jitter import idle_loop_lateness
+from op3_manager.ros.testing import Collector, run_rostest_case
+
+CYCLE = 0.008
+WINDOW_S = 10.0
+P99_LIMIT_S = 0.001
+P50_LIMIT_S = 0.0002
+
+
+class Jitter(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.present = Collector('/robotis/present_joint_states', JointState)
+        assert cls.present.wait_count(100, 60.0), 'no present_joint_states'
+        start = cls.present.count()
+        time.sleep(WINDOW_S)
+        stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
+        cls.periods = np.diff(stamps)
+        cls.error = np.abs(cls.periods - CYCLE)
+        cls.idle = idle_loop_lateness(CYCLE, 625)
+        print('real-time period error over %d cycles: p50 %.3f ms, p99 %.3f ms, max %.3f ms (mean period %.4f ms); '
+              'idle-loop lateness on this machine: p50 %.3f ms, p99 %.3f ms, max %.3f ms'
+              % (len(cls.periods), np.percentile(cls.error, 50) * 1e3, np.percentile(cls.error, 99) * 1e3,
+                 cls.error.max() * 1e3, cls.periods.mean() * 1e3, np.percentile(cls.idle, 50) * 1e3,
+                 np.percentile(cls.idle, 99) * 1e3, cls.idle.max() * 1e3))
+
+    def test_median_period_error(self):
+        self.assertGreater(len(self.periods), 0.8 * WINDOW_S / CYCLE)
+        self.assertLess(np.percentile(self.error, 50), P50_LIMIT_S)
+
+    def test_mean_period(self):
+        # the ROBOTIS overrun policy lengthens a late cycle by 3 ms instead of catching up
+        self.assertLess(abs(self.periods.mean() - CYCLE), 0.1 * CYCLE)
+
+    def test_p99_period_error(self):
+        idle_p99 = np.percentile(self.idle, 99)
+        if idle_p99 >= P99_LIMIT_S:
+            self.skipTest('this machine stalls an idle loop by %.2f ms at p99 (the manager: %.2f ms): the 1 ms bound '
+                          'cannot be judged here' % (idle_p99 * 1e3, np.percentile(self.error, 99) * 1e3))
+        self.assertLess(np.percentile(self.error, 99), P99_LIMIT_S)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_jitter')
+    run_rostest_case('op3_manager', 'test_jitter', Jitter)
