@@ -113,6 +113,9 @@ class Controller:
                 module_times[name] = self.clock() - start
                 for level, text in module.drain_statuses():
                     self.report(level, name, text)
+            for module in list(self.modules.values()):
+                for kind, target, command in module.drain_requests():
+                    self._carry_out(module.name, kind, target, command)
         t3 = self.clock()
         self._write()
         t4 = self.clock()
@@ -150,6 +153,33 @@ class Controller:
         for joint, item, reason in self.bus.write_errors:
             self.report(STATUS_ERROR, 'bus', 'write of %s to %s refused: %s' % (item, joint, reason))
         self.bus.write_errors.clear()
+
+    def _carry_out(self, origin, kind, target, command):
+        """A module's request to enable another module or to pass it a command."""
+        if kind == 'enable':
+            self.enable_module(target)
+            return
+        if target not in self.modules:
+            self.report(STATUS_ERROR, origin, 'command %r for unknown module %r' % (command, target))
+            return
+        try:
+            text = self.modules[target].handle_command(command)
+            if text:
+                self.report(STATUS_INFO, target, text)
+        except ValueError as exc:
+            self.report(STATUS_ERROR, target, 'command %r refused: %s' % (command, exc))
+
+    def send_command(self, target, command):
+        """A command from outside (a topic) to a module; (ok, reason)."""
+        if target not in self.modules:
+            return self._refuse('unknown module %r' % target)
+        try:
+            text = self.modules[target].handle_command(command)
+        except ValueError as exc:
+            return self._refuse('%s: %s' % (target, exc))
+        if text:
+            self.report(STATUS_INFO, target, text)
+        return True, 'ok'
 
     def _module_failed(self, module, exc):
         """A module that raises is disabled; its joints hold their position under 'none'."""

@@ -58,6 +58,7 @@ class MotionModule:
         self.control_cycle = 0.008
         self.robot = None
         self._statuses = []
+        self._requests = []
 
     def initialize(self, control_cycle_ms, robot):
         """Called once before the first cycle; control_cycle_ms in milliseconds."""
@@ -92,6 +93,19 @@ class MotionModule:
 
     def drain_statuses(self):
         out, self._statuses = self._statuses, []
+        return out
+
+    def request_enable(self, module_name):
+        """Ask the controller to give ``module_name`` its joints (as ROBOTIS modules do by
+        publishing on /robotis/enable_ctrl_module); carried out after this cycle's modules."""
+        self._requests.append(('enable', module_name, None))
+
+    def send_command(self, module_name, command):
+        """Ask the controller to pass a command to another module after this cycle."""
+        self._requests.append(('command', module_name, command))
+
+    def drain_requests(self):
+        out, self._requests = self._requests, []
         return out
 
 

@@ -1,0 +1,37 @@
+# Stand, walk and sit: every figure of the motion modules.
+kinematic_control:
+  sigma: 0.001               # damping of the pseudo-inverse
+  gains: {com: 60.0, torso: 40.0, swing_position: 60.0, swing_orientation: 40.0}   # 1/s
+  integrate_from: commanded  # q_cmd = q_cmd + delta qdot; or measured: q_meas + delta qdot (the seed)
+  task_error_from: commanded # task error of the commanded joints; or measured
+  max_joint_rate: 4.8        # rad/s: the XM430-W350's no-load speed
+posture:
+  stand_duration: 3.0        # s, CoM from the squat to the walking height
+  sit_duration: 3.0          # s, back down to the init pose's CoM
+  settle_time: 0.6           # s, the sit's final blend into the init pose
+  com_x_offset: 0.0          # m, CoM ahead of the soles' middle when standing
+walking:
+  lip_height: 0.231          # m, CoM height of the LIP (eta = sqrt(g / h))
+  gravity: 9.81
+  horizon: 100               # MPC samples of one control cycle (0.8 s)
+  beta: 100.0                # weight of the ZMP rate in the cost
+  zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
+  mpc_state: prediction      # prediction (the MPC's own) or measured (kinematics + IMU)
+  t_ss: 0.40                 # s single support
+  t_ds: 0.24                 # s double support
+  t_initial_ds: 0.64         # s before the first step
+  t_final_ds: 0.64           # s after the last step
+  v_x: 0.09375               # m/s: stride L_x = v_x (t_ss + t_ds) = 0.06 m
+  steps_in_place: 3
+  steps_forward: 6
+  closing_step: true
+  first_support: right       # the left foot swings first
+  swing_height: 0.032        # m
+  arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
+  settle_time: 0.5           # s of standing after the last step before the walk reports done
+sequencer:
+  # the pre-programmed motion modes, in seconds since the manager started
+  t_start: 2.0               # wait (the base module holds the init pose)
+  t_stand: 6.0               # stand until then
+  t_walk: 15.0               # walk until then
+  t_sit: 20.0                # sit until then

@@ -1,0 +1,95 @@
+"""The kinematic controller shared by the stand, sit and walking modules.
+
+Tasks, in the frame of the support (root) sole: the whole-body CoM position, the torso
+orientation, and the other sole's pose. The damped-least-squares law
+  qdot = J^T (J J^T + sigma I)^-1 (v_ref + K e)
+on the stacked 12 x 12 Jacobian of the 12 leg joints, integrated to position goals
+q_cmd = q_base + delta qdot, where q_base is the measured joint vector (as the seed does) or
+the last command ('commanded'). The task error is taken from the measured joints or from the
+command ('task_error_from'). On the XM430's compliant position loop (about 19 N.m/rad) with
+the bus's two-cycle pipeline, the measured variants fail: a measured base drops the servo
+error that holds the robot up against gravity, and a measured error closes a 60 1/s loop
+around 30-50 ms of servo and bus lag, which oscillates (see README, "kinematic control").
+World references are turned into the support sole's frame with the support foot's planned
+world pose. Units: metres, radians, seconds.
+"""
+import numpy as np
+
+from op3_manager.robot.dls import dls_step
+from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
+
+
+def yaw_matrix(yaw):
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def pose_matrix(xyz, yaw):
+    m = np.eye(4)
+    m[:3, :3] = yaw_matrix(yaw)
+    m[:3, 3] = xyz
+    return m
+
+
+class KinematicController:
+    def __init__(self, model, params, kinematics=None):
+        self.model = model
+        self.kin = kinematics or Kinematics(model)
+        self.leg_index = np.array([model.joint_index[n] for n in model.leg_joints])
+        self.lower = model.lower_limits(model.leg_joints)
+        self.upper = model.upper_limits(model.leg_joints)
+        gains = params['gains']
+        self.gains = np.concatenate([np.full(3, float(gains['com'])), np.full(3, float(gains['torso'])),
+                                     np.full(3, float(gains['swing_position'])), np.full(3, float(gains['swing_orientation']))])
+        self.sigma = float(params['sigma'])
+        self.base = params.get('integrate_from', 'measured')
+        if self.base not in ('measured', 'commanded'):
+            raise ValueError('integrate_from must be measured or commanded, not %r' % self.base)
+        self.feedback = params.get('task_error_from', 'measured')
+        if self.feedback not in ('measured', 'commanded'):
+            raise ValueError('task_error_from must be measured or commanded, not %r' % self.feedback)
+        self.max_rate = float(params.get('max_joint_rate', self.model.joints[0].velocity))
+        self.q_cmd = None
+        self.last_task = None
+        self.last_error = np.zeros(12)
+
+    def reset(self, q_measured):
+        """Start integrating from a full joint vector (rad)."""
+        self.q_cmd = np.asarray(q_measured, dtype=float)[self.leg_index].copy()
+
+    def measured_task(self, q, support):
+        return self.kin.support_task(q, support)
+
+    def step(self, q_measured, dt, support, support_pose, com_ref, com_vel, torso_yaw, other_pose_ref, other_vel,
+             torso_rotation=None):
+        """One cycle. support_pose: 4x4 world pose of the support sole; com_ref/com_vel: world
+        (m, m/s); torso_yaw: world yaw of the upright torso (rad), or torso_rotation: its full
+        world orientation (3x3); other_pose_ref: 4x4 world pose of the
+        other sole, other_vel: its (vx, vy, vz, wz) in world. Returns the 12 leg goals (rad), in
+        RobotModel.leg_joints order."""
+        q_measured = np.asarray(q_measured, dtype=float)
+        if self.q_cmd is None:
+            self.reset(q_measured)
+        q_task = q_measured
+        if self.feedback == 'commanded':  # closed loop on the command: the servos' lag stays outside
+            q_task = q_measured.copy()
+            q_task[self.leg_index] = self.q_cmd
+        task = self.kin.support_task(q_task, support)
+        self.last_task = task
+        sole_from_world = inverse_transform(support_pose)
+        rot = sole_from_world[:3, :3]
+        com_target = rot @ com_ref + sole_from_world[:3, 3]
+        torso_world = yaw_matrix(torso_yaw) if torso_rotation is None else torso_rotation
+        torso_target = rot @ torso_world
+        other_target = sole_from_world @ other_pose_ref
+        v_ref = np.concatenate([rot @ com_vel, np.zeros(3), rot @ other_vel[:3], rot @ np.array([0.0, 0.0, other_vel[3]])])
+        error = np.concatenate([com_target - task.com, rotation_error(torso_target, task.torso_rotation),
+                                other_target[:3, 3] - task.swing_pose[:3, 3],
+                                rotation_error(other_target[:3, :3], task.swing_pose[:3, :3])])
+        self.last_error = error
+        q_leg = q_measured[self.leg_index] if self.base == 'measured' else self.q_cmd
+        qdot = dls_step(task.jacobian, v_ref, error, self.gains, q_leg, self.lower, self.upper, dt, self.sigma,
+                        max_rate=self.max_rate)
+        self.q_cmd = q_leg + dt * qdot
+        return self.q_cmd.copy()
+

@@ -1,0 +1,141 @@
+"""stand_module and sit_module: the CoM rises from the init squat to the walking height, or
+sinks back, along a third-order polynomial (zero velocity at both ends), both feet fixed,
+through the kinematic controller; the sit ends in the init pose.
+
+Frames: the left sole is the root; the right sole holds the pose it had relative to it when
+the motion started. The CoM moves to the middle of the soles (plus ``com_x_offset``) at
+``height`` above the left sole; the torso stays upright. Arms and head hold their goals.
+Commands: ``stand`` (stand_module) and ``sit`` (sit_module). Parameters come from
+config/walking.yaml (``posture`` and ``kinematic_control``).
+"""
+import numpy as np
+
+from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
+from op3_manager.modules.kinematic_control import KinematicController
+from op3_manager.modules.trajectory import cubic_blend
+from op3_manager.robot.kinematics import Kinematics
+
+
+class CoMHeightMotion(MotionModule):
+    """Moves the CoM along a cubic between two points, feet fixed (the shared part)."""
+
+    command = None
+
+    def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, **_):
+        super().__init__(name)
+        self.duration = float(duration)
+        self.height = float(height)
+        self.com_x_offset = float(com_x_offset)
+        self.settle_time = float(settle_time)
+        self.kc_params = kinematic_control
+        self._motion = None
+        self._requested = False
+        self._holding = False
+
+    def initialize(self, control_cycle_ms, robot):
+        super().initialize(control_cycle_ms, robot)
+        self.result = {j.name: DynamixelState() for j in robot.joints}
+        self.kin = Kinematics(robot)
+        self.controller = KinematicController(robot, self.kc_params, self.kin)
+        self.leg_joints = robot.leg_joints
+
+    def handle_command(self, command):
+        if command != self.command:
+            raise ValueError('%s understands only %r' % (self.name, self.command))
+        self._requested = True
+        return '%s: %s in %.1f s' % (self.name, self.command, self.duration)
+
+    def on_module_enable(self):
+        self._holding = False
+
+    def is_running(self):
+        return self._requested or self._motion is not None
+
+    def stop(self):
+        self._requested = False
+        self._motion = None
+
+    def targets(self, q):
+        """(CoM target in the left sole frame, torso rotation target) for this motion."""
+        raise NotImplementedError
+
+    def final_pose(self, q):
+        """Joint goals to blend into after the CoM motion (None: keep the controller's)."""
+        return None
+
+    def process(self, dxls, sensors):
+        q = np.array([dxls[n].present_position for n in self.robot.joint_names])
+        if self._requested:
+            self._requested = False
+            for name, state in self.result.items():  # arms and head hold where they were going
+                state.goal_position = dxls[name].goal_position
+            task = self.kin.support_task(q, 'left')
+            com_goal, torso_goal = self.targets(q)
+            self.controller.reset(np.array([dxls[n].goal_position for n in self.robot.joint_names]))
+            self._motion = {'t': 0.0, 'com0': task.com.copy(), 'com1': com_goal, 'torso0': task.torso_rotation.copy(),
+                            'torso1': torso_goal, 'right': task.swing_pose.copy(), 'final': None}
+            self.publish_status(STATUS_INFO, '%s started: CoM height %.3f -> %.3f m' % (self.command, task.com[2], com_goal[2]))
+        if self._motion is None:
+            if not self._holding:
+                for name, state in self.result.items():
+                    state.goal_position = dxls[name].goal_position
+                self._holding = True
+            return
+        m = self._motion
+        m['t'] += self.control_cycle
+        if m['t'] <= self.duration:
+            s, ds = cubic_blend(m['t'], self.duration)
+            com = m['com0'] + s * (m['com1'] - m['com0'])
+            vel = ds * (m['com1'] - m['com0'])
+            torso = _slerp_rotation(m['torso0'], m['torso1'], s)
+            legs = self.controller.step(q, self.control_cycle, 'left', np.eye(4), com, vel, 0.0, m['right'],
+                                        np.zeros(4), torso_rotation=torso)
+            for name, value in zip(self.leg_joints, legs):
+                self.result[name].goal_position = float(value)
+            return
+        final = self.final_pose(q)
+        if final is not None and m['t'] <= self.duration + self.settle_time:
+            if m['final'] is None:
+                m['final'] = {n: self.result[n].goal_position for n in self.leg_joints}
+            s, _ = cubic_blend(m['t'] - self.duration, self.settle_time)
+            for name in self.leg_joints:
+                start = m['final'][name]
+                self.result[name].goal_position = start + s * (final[name] - start)
+            return
+        self._motion = None
+        self._holding = True
+        self.publish_status(STATUS_INFO, '%s finished' % self.command)
+
+
+class StandModule(CoMHeightMotion):
+    command = 'stand'
+
+    def targets(self, q):
+        task = self.kin.support_task(q, 'left')
+        middle = 0.5 * task.swing_pose[:3, 3]
+        return np.array([middle[0] + self.com_x_offset, middle[1], self.height]), np.eye(3)
+
+
+class SitModule(CoMHeightMotion):
+    command = 'sit'
+
+    def targets(self, q):
+        init = self.robot.init_pose()
+        task = self.kin.support_task(init, 'left')
+        return task.com.copy(), task.torso_rotation.copy()
+
+    def final_pose(self, q):
+        init = self.robot.init_pose()
+        return {n: init[self.robot.joint_index[n]] for n in self.leg_joints}
+
+
+def _slerp_rotation(r0, r1, s):
+    """Rotation s of the way from r0 to r1 (geodesic)."""
+    from op3_manager.robot.kinematics import rotation_error
+    w = rotation_error(r1, r0) * s
+    angle = np.linalg.norm(w)
+    if angle < 1e-12:
+        return r0.copy()
+    k = w / angle
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return (np.eye(3) + np.sin(angle) * kx + (1 - np.cos(angle)) * kx @ kx) @ r0

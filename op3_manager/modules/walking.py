@@ -1,0 +1,217 @@
+"""walking_module: IS-MPC gait generation, swing-foot trajectories and kinematic control.
+
+Frames: the walk frame (``odom``) is fixed at the start of each walk: origin between the
+feet, x forward, z up, the ground at z = 0. Footsteps, ZMP and CoM references are expressed
+there; the kinematic controller works in the support sole's frame, using the support foot's
+planned pose. Units: m, rad, s.
+
+Each cycle: the ZMP box of the horizon from the plan (the support foot's box in single support,
+moving between the feet in double support), one IS-MPC QP per axis (lip_mpc.py), the LIP
+integrated over one sample with the first ZMP -> the CoM reference (position, velocity); the
+swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms swing at the
+gait frequency, opposite to the legs.
+Commands (the ROBOTIS walking interface on /robotis/walking/command): ``start`` (plan the walk
+from the current stance and go), ``stop`` (finish the current step, close the feet, stop).
+"""
+import math
+
+import numpy as np
+
+from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
+from op3_manager.modules.kinematic_control import KinematicController, pose_matrix
+from op3_manager.modules.lip_mpc import AxisMpc, LipModel
+from op3_manager.modules.swing import swing_pose
+from op3_manager.robot.kinematics import Kinematics
+
+
+class WalkingModule(MotionModule):
+    def __init__(self, name, walking, kinematic_control, **_):
+        super().__init__(name)
+        self.p = dict(walking)
+        self.kc_params = kinematic_control
+        self.plan = None
+        self.t = 0.0
+        self._start_requested = False
+        self._stop_requested = False
+        self._done_at = None
+        self.landed = []          # (step index, planned Footstep) in order, as steps end
+        self.log = []             # per cycle: t, zmp ref, com ref, phase (for the summary and topics)
+
+    def initialize(self, control_cycle_ms, robot):
+        super().initialize(control_cycle_ms, robot)
+        self.result = {j.name: DynamixelState() for j in robot.joints}
+        self.kin = Kinematics(robot)
+        self.controller = KinematicController(robot, self.kc_params, self.kin)
+        p = self.p
+        self.lip = LipModel(float(p['lip_height']), float(p['gravity']), self.control_cycle)
+        self.horizon = int(p['horizon'])
+        self.mpc = [AxisMpc(self.lip, self.horizon, float(p['beta'])) for _ in range(2)]
+        self.box = np.asarray(p['zmp_box'], dtype=float)
+        self.decay = math.exp(-self.lip.eta * self.lip.delta)
+
+    # ----------------------------------------------------------------- interface
+    def handle_command(self, command):
+        if command == 'start':
+            if self.plan is not None:
+                raise ValueError('already walking')
+            self._start_requested = True
+            return 'walking: start'
+        if command == 'stop':
+            if self.plan is None:
+                raise ValueError('not walking')
+            self._stop_requested = True
+            return 'walking: stop after the current step'
+        raise ValueError('unknown walking command %r (start, stop)' % command)
+
+    def is_running(self):
+        return self.plan is not None or self._start_requested
+
+    def stop(self):
+        if self.plan is not None:
+            self._stop_requested = True
+
+    # ----------------------------------------------------------------- the cycle
+    def _q(self, dxls):
+        return np.array([dxls[n].present_position for n in self.robot.joint_names])
+
+    def _start(self, dxls):
+        q_goal = np.array([dxls[n].goal_position for n in self.robot.joint_names])
+        for name, state in self.result.items():
+            state.goal_position = dxls[name].goal_position
+        self.arm_home = {n: dxls[n].goal_position for n in ('l_sho_pitch', 'r_sho_pitch')}
+        task = self.kin.support_task(q_goal, 'left')
+        right_in_left = task.swing_pose
+        yaw = math.atan2(right_in_left[1, 0], right_in_left[0, 0])
+        mid = 0.5 * right_in_left[:2, 3]
+        # the walk frame: between the feet, along the left foot
+        left = Footstep('left', -mid[0], -mid[1], 0.0)
+        right = Footstep('right', right_in_left[0, 3] - mid[0], right_in_left[1, 3] - mid[1], yaw)
+        self.plan = straight_plan(left, right, self.p)
+        self.controller.reset(q_goal)
+        com = task.com - np.array([mid[0], mid[1], 0.0])
+        self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
+        self.last_zmp = np.array([com[0], com[1]])
+        self.com_height = float(self.p['lip_height'])
+        self.t = 0.0
+        self.cycle = 0
+        self._sample_plan()
+        self.landed = []
+        self.touchdown = None
+        self._done_at = None
+        self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s' % (len(self.plan.steps), self.plan.duration))
+
+    def _apply_stop(self):
+        """Keep the steps up to the one under way, then one closing step if the feet are not
+        side by side: the walk ends with the feet together."""
+        self._stop_requested = False
+        phase = self.plan.phase_at(self.t)
+        if phase is self.plan.phases[-1]:
+            return  # already closing
+        keep = phase.step_index + 1 if phase.step_index >= 0 else 0
+        steps = list(self.plan.steps[:keep])
+        feet = {'left': self.plan.left, 'right': self.plan.right}
+        support = self.plan.first_support
+        for step in steps:
+            feet[step.side] = step
+            support = step.side
+        if steps:
+            swing = 'right' if support == 'left' else 'left'
+            if abs(feet[swing].x - feet[support].x) > 1e-9:
+                steps.append(Footstep(swing, feet[support].x, feet[swing].y, feet[swing].yaw))
+        old = self.plan
+        self.plan = type(old)(old.left, old.right, steps, old.first_support, old.t_ss, old.t_ds, old.t_initial_ds,
+                              old.t_final_ds)
+        self._sample_plan()
+        self.publish_status(STATUS_INFO, 'walking: stopping, %d steps in all' % len(steps))
+
+    def _sample_plan(self):
+        """The plan's ZMP references on the MPC's sample grid, and their anticipative tails."""
+        self.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1)
+        self.zmp_tails = discounted_tails(self.zmp_samples, self.decay)
+
+    def _mpc(self):
+        n = self.horizon
+        k = min(self.cycle, len(self.zmp_samples) - n - 1)
+        refs = self.zmp_samples[k:k + n]
+        zmp0 = np.zeros(2)
+        for axis in range(2):
+            z = self.mpc[axis].solve(self.state[axis], self.last_zmp[axis], refs[:, axis],
+                                     refs[:, axis] - self.box[axis], refs[:, axis] + self.box[axis],
+                                     self.zmp_tails[k + n, axis])
+            zmp0[axis] = z[0]
+            self.state[axis] = self.lip.step(self.state[axis], z[0])
+        self.last_zmp = zmp0
+        return zmp0, refs[0]
+
+    def process(self, dxls, sensors):
+        if self._start_requested:
+            self._start_requested = False
+            self._start(dxls)
+        if self.plan is None:
+            return
+        if self._stop_requested:
+            self._apply_stop()
+        q = self._q(dxls)
+        self.cycle += 1
+        self.t = self.cycle * self.control_cycle
+        zmp, zmp_ref = self._mpc()
+        com_ref = np.array([self.state[0][0], self.state[1][0], self.com_height])
+        com_vel = np.array([self.state[0][1], self.state[1][1], 0.0])
+        phase = self.plan.phase_at(self.t)
+        root, other_pose, other_vel = self._feet_targets(phase, q)
+        legs = self.controller.step(q, self.control_cycle, root.side, root.pose(), com_ref, com_vel, root.yaw,
+                                    other_pose, other_vel)
+        for name, value in zip(self.robot.leg_joints, legs):
+            self.result[name].goal_position = float(value)
+        self._swing_arms()
+        self.log.append((self.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind, phase.step_index))
+        if len(self.log) > 20000:
+            del self.log[:10000]
+        self._finish_if_done()
+
+    def _feet_targets(self, phase, q):
+        """The root foot (a Footstep) and the other sole's world pose and velocity."""
+        if phase.kind == 'ss':
+            self.touchdown = None
+            pos, vel = swing_pose(phase.swing_from, phase.swing_to, float(self.p['swing_height']),
+                                  self.t - phase.start, phase.duration)
+            return phase.support, pose_matrix(pos[:3], pos[3]), vel
+        root = phase.support if phase.support.side in ('left', 'right') else phase.next_support
+        if self.touchdown is None or self.touchdown[0] is not phase:
+            # hold the other foot where it is relative to the root (it has landed)
+            task = self.kin.support_task(self._commanded_q(q), root.side)
+            self.touchdown = (phase, root.pose() @ task.swing_pose)
+            index = self.plan.phases.index(phase)
+            if index > 0 and self.plan.phases[index - 1].kind == 'ss':
+                previous = self.plan.phases[index - 1]
+                self.landed.append((previous.step_index, previous.swing_to))
+        return root, self.touchdown[1], np.zeros(4)
+
+    def _commanded_q(self, q):
+        out = q.copy()
+        out[self.controller.leg_index] = self.controller.q_cmd
+        return out
+
+    def _swing_arms(self):
+        p = self.p['arm_swing']
+        period = 2.0 * (self.plan.t_ss + self.plan.t_ds)
+        t_walk = self.t - self.plan.phases[0].end
+        t_end = self.plan.duration - self.plan.t_final_ds - self.plan.phases[0].end
+        ramp = max(0.0, min(1.0, t_walk / self.plan.t_ss, (t_end - t_walk) / self.plan.t_ss))
+        sign = 1.0 if self.plan.first_support == 'right' else -1.0  # left leg forward first: right arm forward
+        swing = sign * float(p['amplitude']) * ramp * math.sin(2.0 * math.pi * max(t_walk, 0.0) / period)
+        offset = float(p['offset']) * min(1.0, max(0.0, self.t / self.plan.phases[0].duration))
+        # shoulder pitch: + is forward for the right arm, backward for the left (mirrored axes)
+        self.result['r_sho_pitch'].goal_position = self.arm_home['r_sho_pitch'] + offset + swing
+        self.result['l_sho_pitch'].goal_position = self.arm_home['l_sho_pitch'] - offset + swing
+
+    def _finish_if_done(self):
+        if self.t < self.plan.duration:
+            return
+        if self._done_at is None:
+            self._done_at = self.t
+        if self.t - self._done_at >= float(self.p['settle_time']):
+            self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
+            self.finished_plan = self.plan
+            self.plan = None
