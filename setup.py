@@ -11,6 +11,7 @@ setup(**generate_distutils_setup(
         'op3_manager.modules',
         'op3_manager.ros',
         'op3_manager.tools',
+        'op3_manager.evaluation',
     ],
     package_dir={'': '.'},
 ))

@@ -12,16 +12,27 @@ manager:
   ini_pose_at_start: true    # publish ini_pose once after start, as op3_manager does
   ini_pose_delay: 0.5        # s after start
   sensor_modules: []
+  enable_at_start: []         # modules enabled when the manager starts (the demo: the sequencer)
   motion_modules:
     - name: base_module
       module: op3_manager.modules.base:BaseModule
       params: {move_time: 4.0, profile: minimum_jerk}
+    - name: stand_module
+      module: op3_manager.modules.posture:StandModule
+      params: {config: walking.yaml}
+    - name: sit_module
+      module: op3_manager.modules.posture:SitModule
+      params: {config: walking.yaml}
+    - name: walking_module
+      module: op3_manager.modules.walking:WalkingModule
+      params: {config: walking.yaml}
 ros:
   diagnostics_period: 1.0    # s (of the manager's clock) between /diagnostics messages
   command_timeout: 2.0       # s a service call waits for the loop to run its request
   frame_id: body_link
   imu_frame_id: imu_link
   world_frame_id: world
+  odom_frame_id: odom
   topics:
     enable_ctrl_module: /robotis/enable_ctrl_module
     set_joint_ctrl_modules: /robotis/set_joint_ctrl_modules
@@ -31,6 +42,8 @@ ros:
     write_control_table: /robotis/write_control_table
     enable_offset: /robotis/enable_offset
     ini_pose: /robotis/base/ini_pose
+    walking_command: /robotis/walking/command
+    posture_command: /robotis/posture/command
     present_joint_states: /robotis/present_joint_states
     goal_joint_states: /robotis/goal_joint_states
     joint_states: /joint_states

@@ -5,6 +5,15 @@ kinematic_control:
   integrate_from: commanded  # q_cmd = q_cmd + delta qdot; or measured: q_meas + delta qdot (the seed)
   task_error_from: commanded # task error of the commanded joints; or measured
   max_joint_rate: 4.8        # rad/s: the XM430-W350's no-load speed
+  deflection_compensation:
+    enabled: false           # add tau / k to each leg goal, tau the static torque of the robot weight (see README)
+    stiffness: 18.87         # N.m/rad: P 800 -> (800/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
+    joints: [hip_pitch, knee, ank_pitch]
+servo_gains:
+  # position P/I/D gains (Dynamixel units) the motion modules ask of the leg servos; the OP3's
+  # init file has P 800, I 0, D 0. With I 0 the legs sag under the body's weight (about
+  # 19 N.m/rad of stiffness) and the swing foot lands off its footstep.
+  legs: {p: 800, i: 0, d: 0}
 posture:
   stand_duration: 3.0        # s, CoM from the squat to the walking height
   sit_duration: 3.0          # s, back down to the init pose's CoM
@@ -27,11 +36,13 @@ walking:
   closing_step: true
   first_support: right       # the left foot swings first
   swing_height: 0.032        # m
+  swing_lead: 0.0            # s: the swing's horizontal motion ends this much before touch-down
+  footstep_feedback: planned   # the feet's poses: the plan's, or 'measured' (each landing from the encoders)
   arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
   settle_time: 0.5           # s of standing after the last step before the walk reports done
 sequencer:
   # the pre-programmed motion modes, in seconds since the manager started
-  t_start: 2.0               # wait (the base module holds the init pose)
-  t_stand: 6.0               # stand until then
-  t_walk: 15.0               # walk until then
-  t_sit: 20.0                # sit until then
+  t_start: 4.6               # wait (the base module moves to the init pose from 0.5 s to 4.5 s)
+  t_stand: 8.0               # stand until then
+  t_walk: 16.6               # walk until then
+  t_sit: 21.0                # sit until then

@@ -1,10 +1,21 @@
 <launch>
-  <!-- The headless demo: the manager in lockstep for a fixed simulated time, its summary
-       written to results_dir. -->
+  <!-- The headless demonstration: wait, stand up, walk ten steps (IS-MPC), sit down, on the
+       sequencer's timeline (config/walking.yaml), in lockstep. Writes to results_dir: the bag
+       of the run (demo.bag) and the summary (summary.json; the demo command adds summary.txt). -->
   <arg name="results_dir" default="$(env HOME)/op3_results"/>
-  <arg name="duration" default="8"/>
+  <arg name="duration" default="22"/>
+  <arg name="record" default="true"/>
+  <arg name="gui" default="false"/>
   <include file="$(find op3_manager)/launch/op3_manager.launch">
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="overlay" value="$(find op3_manager)/config/demo.yaml"/>
     <arg name="duration" value="$(arg duration)"/>
-    <arg name="summary_file" value="$(arg results_dir)/manager_summary.json"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="summary_file" value="$(arg results_dir)/summary.json"/>
   </include>
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="log"
+        args="-O $(arg results_dir)/demo.bag /clock /tf /tf_static /robotis/present_joint_states /robotis/goal_joint_states
+              /joint_states /robotis/open_cr/imu /robotis/status /robotis/present_joint_ctrl_modules /diagnostics
+              /op3/ground_truth/torso_pose /op3/ground_truth/zmp /op3/walking/zmp_reference /op3/walking/zmp_command
+              /op3/walking/com_reference /op3/walking/phase"/>
 </launch>

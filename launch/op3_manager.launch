@@ -1,13 +1,17 @@
 <launch>
   <!-- The OP3 manager with the simulated robot, and robot_state_publisher.
        gui: PyBullet window; realtime: false = lockstep (simulated time on /clock);
-       control_cycle_ms: the manager's period; config: the manager YAML (modules, topics). -->
+       control_cycle_ms: the manager's period; config: the manager YAML (modules, topics);
+       overlay: a YAML loaded over it; duration: seconds of manager time, then exit (0: run on);
+       summary_file: where the timing and balance summary (JSON) goes at the end. -->
   <arg name="gui" default="false"/>
   <arg name="realtime" default="false"/>
   <arg name="control_cycle_ms" default="8"/>
   <arg name="real_time_factor" default="0.0"/>
   <arg name="config" default="$(find op3_manager)/config/manager.yaml"/>
   <arg name="hardware_config" default="$(find op3_manager)/config/hardware.yaml"/>
+  <arg name="overlay" default=""/>  <!-- a YAML loaded over the config (the demo's modules) -->
+  <arg name="results_dir" default=""/>
   <arg name="duration" default="0"/>
   <arg name="summary_file" default=""/>
   <arg name="output" default="screen"/>
@@ -18,6 +22,8 @@
   <node pkg="op3_manager" type="op3_manager" name="op3_manager" output="$(arg output)" required="true">
     <rosparam file="$(arg config)" command="load"/>
     <rosparam file="$(arg hardware_config)" command="load"/>
+    <rosparam if="$(eval overlay != '')" file="$(arg overlay)" command="load"/>
+    <param name="results_dir" value="$(arg results_dir)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="realtime" value="$(arg realtime)"/>
     <param name="control_cycle_ms" value="$(arg control_cycle_ms)"/>

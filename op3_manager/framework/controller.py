@@ -61,6 +61,7 @@ class Controller:
         self.module_times = {}
         self._read_once = False
         for module in self.modules.values():
+            module.peers = self.modules  # other modules, to ask whether they are running (read only)
             module.initialize(self.control_cycle * 1000.0, model)
             if module.control_mode not in CONTROL_MODES:
                 raise ValueError('module %s has control mode %r (one of %s)' % (module.name, module.control_mode, CONTROL_MODES))

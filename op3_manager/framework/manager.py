@@ -49,6 +49,10 @@ class Manager:
             else:
                 clock = LockstepClock(period, float(manager_cfg.get('real_time_factor', 0.0)))
         self.clock = clock
+        for name in manager_cfg.get('enable_at_start', []) or []:
+            ok, reason = self.controller.enable_module(name)
+            if not ok:
+                raise ValueError('enable_at_start: %s' % reason)
         self.stats = TimingStats(period)
         self.commands = queue.Queue()
         self.imu = None
@@ -58,8 +62,7 @@ class Manager:
         self.last_stages = {}
 
     def _read_imu(self):
-        world = self.hardware.world
-        return world.imu() if hasattr(world, 'imu') else None
+        return self.hardware.world.imu()
 
     def sensors_in(self):
         """The OpenCR's readings (as sensor items) from the end of the previous cycle."""

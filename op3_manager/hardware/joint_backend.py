@@ -28,6 +28,14 @@ class JointBackend:
     def end_cycle(self, cycle_dt):
         """Hook at the end of each control cycle (sensors, ground truth); default nothing."""
 
+    def imu(self):
+        """IMU readings, where the backend has a body (None here)."""
+        return None
+
+    def ground_truth(self):
+        """World ground truth, where the backend has a world (None here)."""
+        return None
+
     def state_digest(self):
         """Bytes identifying the full physical state (for determinism checks)."""
         q, v = self.joint_states()

@@ -18,21 +18,6 @@ from op3_manager.hardware.robot import load_device
 from op3_manager.hardware.units import Units
 
 
-def ground_truth(world):
-    """One cycle's ground truth from the PyBullet world (world frame, SI units)."""
-    contacts = world.contacts()
-    return {
-        'time': world.time,
-        'torso_pose': world.torso_pose(),
-        'torso_twist': world.torso_twist(),
-        'sole_poses': {side: world.sole_pose(side) for side in ('left', 'right')},
-        'feet': world.foot_wrenches(contacts),
-        'zmp': world.zmp(contacts),
-        'non_sole_contacts': world.non_sole_ground_contacts(contacts),
-        'normal_force': sum(c[2] for c in contacts),
-    }
-
-
 def _serve(conn, model_config, hw_cfg, backend, initial_q):
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the manager decides when this process ends
@@ -41,14 +26,13 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
     model = RobotModel.load(model_config)
     hw = build_hardware(model, hw_cfg, backend=backend, initial_q=initial_q, gui=hw_cfg['world'].get('gui', False))
     bus, world = hw.bus, hw.world
-    has_truth = hasattr(world, 'contacts')
 
     def reply():
         read = bus.bulk_read()
         errors, bus.write_errors = list(bus.write_errors), []
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
-                'imu': world.imu() if hasattr(world, 'imu') else None,
-                'truth': ground_truth(world) if has_truth else None}
+                'imu': world.imu(),
+                'truth': world.ground_truth()}
     conn.send(('ready', reply()))
     while True:
         kind, payload = conn.recv()

@@ -13,7 +13,7 @@ import pybullet
 
 from op3_manager import config as cfg
 from op3_manager.hardware.joint_backend import JointBackend
-from op3_manager.robot.kinematics import Kinematics, inverse_transform
+from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
 
 def _pose(pos, quat):
@@ -21,18 +21,6 @@ def _pose(pos, quat):
     m[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
     m[:3, 3] = pos
     return m
-
-
-def _quat_from_matrix(r):
-    """(x, y, z, w) quaternion of a rotation matrix."""
-    w = np.sqrt(max(0.0, 1.0 + r[0, 0] + r[1, 1] + r[2, 2])) / 2.0
-    x = np.sqrt(max(0.0, 1.0 + r[0, 0] - r[1, 1] - r[2, 2])) / 2.0
-    y = np.sqrt(max(0.0, 1.0 - r[0, 0] + r[1, 1] - r[2, 2])) / 2.0
-    z = np.sqrt(max(0.0, 1.0 - r[0, 0] - r[1, 1] + r[2, 2])) / 2.0
-    x = np.copysign(x, r[2, 1] - r[1, 2])
-    y = np.copysign(y, r[0, 2] - r[2, 0])
-    z = np.copysign(z, r[1, 0] - r[0, 1])
-    return [x, y, z, w]
 
 
 class PyBulletWorld(JointBackend):
@@ -117,7 +105,7 @@ class PyBulletWorld(JointBackend):
         # PyBullet places the base by its inertial frame, not by the link frame
         dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
         inertial = base @ _pose(dyn[3], dyn[4])
-        pybullet.resetBasePositionAndOrientation(self.body, inertial[:3, 3].tolist(), _quat_from_matrix(inertial[:3, :3]),
+        pybullet.resetBasePositionAndOrientation(self.body, inertial[:3, 3].tolist(), quaternion_from_matrix(inertial[:3, :3]),
                                                  physicsClientId=c)
         pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         self.time = 0.0
@@ -239,6 +227,20 @@ class PyBulletWorld(JointBackend):
         contacts = self.contacts() if contacts is None else contacts
         feet = set(self.model.foot_links.values())
         return sorted({name for name, _, _, _ in contacts if name not in feet})
+
+    def ground_truth(self):
+        """One cycle's ground truth (world frame, SI units)."""
+        contacts = self.contacts()
+        return {
+            'time': self.time,
+            'torso_pose': self.torso_pose(),
+            'torso_twist': self.torso_twist(),
+            'sole_poses': {side: self.sole_pose(side) for side in ('left', 'right')},
+            'feet': self.foot_wrenches(contacts),
+            'zmp': self.zmp(contacts),
+            'non_sole_contacts': self.non_sole_ground_contacts(contacts),
+            'normal_force': sum(c[2] for c in contacts),
+        }
 
     def push(self, force, duration):
         """Push the torso with a world-frame force (N) at its centre of mass for duration (s);

@@ -19,6 +19,12 @@ from op3_manager.robot.dls import dls_step
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
 
 
+def _task_error(task, com_target, torso_target, other_target):
+    return np.concatenate([com_target - task.com, rotation_error(torso_target, task.torso_rotation),
+                           other_target[:3, 3] - task.swing_pose[:3, 3],
+                           rotation_error(other_target[:3, :3], task.swing_pose[:3, :3])])
+
+
 def yaw_matrix(yaw):
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -49,6 +55,13 @@ class KinematicController:
         if self.feedback not in ('measured', 'commanded'):
             raise ValueError('task_error_from must be measured or commanded, not %r' % self.feedback)
         self.max_rate = float(params.get('max_joint_rate', self.model.joints[0].velocity))
+        comp = params.get('deflection_compensation', {}) or {}
+        self.compensate = bool(comp.get('enabled', False))
+        self.stiffness = float(comp.get('stiffness', 18.87))   # N.m/rad of the servo's P loop
+        self.gravity = float(comp.get('gravity', 9.81))
+        joints = comp.get('joints', ['hip_pitch', 'knee', 'ank_pitch'])
+        self.compensate_swing = bool(comp.get('swing_leg', True))
+        self.compensated = np.array([any(n.endswith(j) for j in joints) for n in model.leg_joints], dtype=float)
         self.q_cmd = None
         self.last_task = None
         self.last_error = np.zeros(12)
@@ -61,7 +74,7 @@ class KinematicController:
         return self.kin.support_task(q, support)
 
     def step(self, q_measured, dt, support, support_pose, com_ref, com_vel, torso_yaw, other_pose_ref, other_vel,
-             torso_rotation=None):
+             torso_rotation=None, support_weight=1.0):
         """One cycle. support_pose: 4x4 world pose of the support sole; com_ref/com_vel: world
         (m, m/s); torso_yaw: world yaw of the upright torso (rad), or torso_rotation: its full
         world orientation (3x3); other_pose_ref: 4x4 world pose of the
@@ -83,13 +96,40 @@ class KinematicController:
         torso_target = rot @ torso_world
         other_target = sole_from_world @ other_pose_ref
         v_ref = np.concatenate([rot @ com_vel, np.zeros(3), rot @ other_vel[:3], rot @ np.array([0.0, 0.0, other_vel[3]])])
-        error = np.concatenate([com_target - task.com, rotation_error(torso_target, task.torso_rotation),
-                                other_target[:3, 3] - task.swing_pose[:3, 3],
-                                rotation_error(other_target[:3, :3], task.swing_pose[:3, :3])])
+        error = _task_error(task, com_target, torso_target, other_target)
         self.last_error = error
         q_leg = q_measured[self.leg_index] if self.base == 'measured' else self.q_cmd
         qdot = dls_step(task.jacobian, v_ref, error, self.gains, q_leg, self.lower, self.upper, dt, self.sigma,
                         max_rate=self.max_rate)
         self.q_cmd = q_leg + dt * qdot
-        return self.q_cmd.copy()
+        goals = self.q_cmd.copy()
+        if self.compensate:
+            goals += self.deflection(q_measured, support, support_weight)
+        self.last_goals = goals
+        return goals
+
+    def deflection(self, q_measured, support, support_weight=1.0):
+        """How far (rad) each leg servo gives under the robot's weight, to add to its goal so that
+        the joint ends where it was commanded: tau = M g dc_z/dq (the static torque that holds
+        the robot, from the CoM Jacobian of the tree rooted at the sole carrying it), over the
+        P loop's stiffness, on the joints named in ``joints`` (by default the pitch joints: the
+        roll joints of two feet on the ground close a chain whose load split the model cannot
+        know, and compensating them pushes the feet apart). support_weight: the share carried by ``support`` (double support
+        splits it; the rest is carried by the other foot)."""
+        q = np.asarray(q_measured, dtype=float).copy()
+        q[self.leg_index] = self.q_cmd
+        other = 'right' if support == 'left' else 'left'
+        torque = np.zeros(12)
+        for side, share in ((support, support_weight), (other, 1.0 - support_weight)):
+            if share <= 1e-6:
+                continue
+            task = self.kin.support_task(q, side)
+            cols = slice(0, 6) if side == 'left' else slice(6, 12)
+            # the leg standing on this sole carries ``share`` of the weight; the other leg only its own
+            full = self.kin.total_mass * self.gravity * task.com_jacobian[2]
+            torque[cols] += share * full[cols]
+            if side == support and support_weight >= 1.0 - 1e-6 and self.compensate_swing:
+                swing_cols = slice(6, 12) if side == 'left' else slice(0, 6)
+                torque[swing_cols] += full[swing_cols]
+        return self.compensated * torque / self.stiffness
 

@@ -11,6 +11,7 @@ config/walking.yaml (``posture`` and ``kinematic_control``).
 import numpy as np
 
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
+from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.trajectory import cubic_blend
 from op3_manager.robot.kinematics import Kinematics
@@ -21,13 +22,14 @@ class CoMHeightMotion(MotionModule):
 
     command = None
 
-    def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, **_):
+    def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, servo_gains=None):
         super().__init__(name)
         self.duration = float(duration)
         self.height = float(height)
         self.com_x_offset = float(com_x_offset)
         self.settle_time = float(settle_time)
         self.kc_params = kinematic_control
+        self.servo_gains = servo_gains
         self._motion = None
         self._requested = False
         self._holding = False
@@ -38,6 +40,8 @@ class CoMHeightMotion(MotionModule):
         self.kin = Kinematics(robot)
         self.controller = KinematicController(robot, self.kc_params, self.kin)
         self.leg_joints = robot.leg_joints
+        if self.servo_gains:
+            apply_servo_gains(self.result, self.servo_gains['legs'], self.leg_joints)
 
     def handle_command(self, command):
         if command != self.command:
@@ -89,7 +93,7 @@ class CoMHeightMotion(MotionModule):
             vel = ds * (m['com1'] - m['com0'])
             torso = _slerp_rotation(m['torso0'], m['torso1'], s)
             legs = self.controller.step(q, self.control_cycle, 'left', np.eye(4), com, vel, 0.0, m['right'],
-                                        np.zeros(4), torso_rotation=torso)
+                                        np.zeros(4), torso_rotation=torso, support_weight=0.5)
             for name, value in zip(self.leg_joints, legs):
                 self.result[name].goal_position = float(value)
             return
@@ -107,8 +111,20 @@ class CoMHeightMotion(MotionModule):
         self.publish_status(STATUS_INFO, '%s finished' % self.command)
 
 
+def _posture_params(config, overrides, which):
+    c = load_module_config(config, overrides)
+    p = c['posture']
+    return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'], kinematic_control=c['kinematic_control'],
+                com_x_offset=p.get('com_x_offset', 0.0), settle_time=p.get('settle_time', 0.5),
+                servo_gains=c.get('servo_gains'))
+
+
 class StandModule(CoMHeightMotion):
+    """Parameters: config (a YAML file of config/, default walking.yaml), overrides (dict)."""
     command = 'stand'
+
+    def __init__(self, name, config='walking.yaml', overrides=None):
+        super().__init__(name, **_posture_params(config, overrides, 'stand'))
 
     def targets(self, q):
         task = self.kin.support_task(q, 'left')
@@ -117,7 +133,11 @@ class StandModule(CoMHeightMotion):
 
 
 class SitModule(CoMHeightMotion):
+    """Parameters: config (a YAML file of config/, default walking.yaml), overrides (dict)."""
     command = 'sit'
+
+    def __init__(self, name, config='walking.yaml', overrides=None):
+        super().__init__(name, **_posture_params(config, overrides, 'sit'))
 
     def targets(self, q):
         init = self.robot.init_pose()

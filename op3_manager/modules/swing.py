@@ -15,10 +15,13 @@ def swing_height_profile(s):
     return 64.0 * s ** 3 * (1.0 - s) ** 3, 64.0 * (3 * s ** 2 * (1 - s) ** 3 - 3 * s ** 3 * (1 - s) ** 2)
 
 
-def swing_pose(start, target, height, t, duration):
+def swing_pose(start, target, height, t, duration, lead=0.0):
     """(x, y, z, yaw) and their rates at time t of a swing from ``start`` to ``target``
-    (Footsteps) lasting ``duration``."""
-    s, ds = cubic_blend(t, duration)
+    (Footsteps) lasting ``duration``. ``lead`` (s): the horizontal motion (x, y, yaw) ends that
+    much before touch-down, so that a servo that lags its goal still arrives over the footstep
+    before the sole comes down; the height profile keeps the full duration."""
+    horizontal = max(duration - lead, 1e-6)
+    s, ds = cubic_blend(t, horizontal)
     d_yaw = (target.yaw - start.yaw + np.pi) % (2 * np.pi) - np.pi
     pos = np.array([start.x + s * (target.x - start.x), start.y + s * (target.y - start.y), 0.0, start.yaw + s * d_yaw])
     vel = np.array([ds * (target.x - start.x), ds * (target.y - start.y), 0.0, ds * d_yaw])

@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
 from op3_manager.modules.kinematic_control import KinematicController, pose_matrix
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
@@ -26,10 +27,14 @@ from op3_manager.robot.kinematics import Kinematics
 
 
 class WalkingModule(MotionModule):
-    def __init__(self, name, walking, kinematic_control, **_):
+    """Parameters: config (a YAML file of config/, default walking.yaml), overrides (dict)."""
+
+    def __init__(self, name, config='walking.yaml', overrides=None):
         super().__init__(name)
-        self.p = dict(walking)
-        self.kc_params = kinematic_control
+        c = load_module_config(config, overrides)
+        self.p = dict(c['walking'])
+        self.kc_params = c['kinematic_control']
+        self.servo_gains = c.get('servo_gains')
         self.plan = None
         self.t = 0.0
         self._start_requested = False
@@ -43,6 +48,8 @@ class WalkingModule(MotionModule):
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
         self.controller = KinematicController(robot, self.kc_params, self.kin)
+        if self.servo_gains:
+            apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
         p = self.p
         self.lip = LipModel(float(p['lip_height']), float(p['gravity']), self.control_cycle)
         self.horizon = int(p['horizon'])
@@ -88,6 +95,9 @@ class WalkingModule(MotionModule):
         left = Footstep('left', -mid[0], -mid[1], 0.0)
         right = Footstep('right', right_in_left[0, 3] - mid[0], right_in_left[1, 3] - mid[1], yaw)
         self.plan = straight_plan(left, right, self.p)
+        # the feet's world poses the controller works from: the plan's, or with footstep_feedback
+        # 'measured', each landing as the measured leg chain reports it
+        self.feet = {'left': left.pose(), 'right': right.pose()}
         self.controller.reset(q_goal)
         com = task.com - np.array([mid[0], mid[1], 0.0])
         self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
@@ -160,8 +170,12 @@ class WalkingModule(MotionModule):
         com_vel = np.array([self.state[0][1], self.state[1][1], 0.0])
         phase = self.plan.phase_at(self.t)
         root, other_pose, other_vel = self._feet_targets(phase, q)
-        legs = self.controller.step(q, self.control_cycle, root.side, root.pose(), com_ref, com_vel, root.yaw,
-                                    other_pose, other_vel)
+        weight = 1.0
+        if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
+            span = other_pose[:2, 3] - root.position
+            weight = float(np.clip(1.0 - np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9), 0.0, 1.0))
+        legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, root.yaw,
+                                    other_pose, other_vel, support_weight=weight)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
         self._swing_arms()
@@ -175,17 +189,26 @@ class WalkingModule(MotionModule):
         if phase.kind == 'ss':
             self.touchdown = None
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, float(self.p['swing_height']),
-                                  self.t - phase.start, phase.duration)
+                                  self.t - phase.start, phase.duration, float(self.p.get('swing_lead', 0.0)))
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
-        root = phase.support if phase.support.side in ('left', 'right') else phase.next_support
+        index = self.plan.phases.index(phase)
+        previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
+        # the root in double support: the foot that carried the last single support (or, before
+        # the first step, the first support foot); the other foot has landed and is held
+        root = previous.support if previous is not None else (
+            phase.support if phase.support.side in ('left', 'right') else phase.next_support)
         if self.touchdown is None or self.touchdown[0] is not phase:
-            # hold the other foot where it is relative to the root (it has landed)
+            if previous is not None:
+                landed = previous.swing_to
+                self.landed.append((previous.step_index, landed))
+                if self.p.get('footstep_feedback', 'planned') == 'measured':
+                    # where the encoders (which see the servos' deflection) say the foot landed
+                    measured = self.kin.support_task(q, root.side)
+                    self.feet[landed.side] = self.feet[root.side] @ _flat(measured.swing_pose)
+                else:
+                    self.feet[landed.side] = landed.pose()
             task = self.kin.support_task(self._commanded_q(q), root.side)
-            self.touchdown = (phase, root.pose() @ task.swing_pose)
-            index = self.plan.phases.index(phase)
-            if index > 0 and self.plan.phases[index - 1].kind == 'ss':
-                previous = self.plan.phases[index - 1]
-                self.landed.append((previous.step_index, previous.swing_to))
+            self.touchdown = (phase, self.feet[root.side] @ task.swing_pose)
         return root, self.touchdown[1], np.zeros(4)
 
     def _commanded_q(self, q):
@@ -215,3 +238,9 @@ class WalkingModule(MotionModule):
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
             self.plan = None
+
+
+def _flat(pose):
+    """A sole pose put flat on the ground: its yaw and x, y only."""
+    yaw = math.atan2(pose[1, 0], pose[0, 0])
+    return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw)

@@ -239,3 +239,13 @@ def rotation_error(reference, actual):
         axis = sym[:, np.argmax(np.linalg.norm(sym, axis=0))]
         return angle * axis / np.linalg.norm(axis)
     return (angle / (2.0 * math.sin(angle))) * vee
+
+
+def quaternion_from_matrix(r):
+    """(x, y, z, w) unit quaternion of a rotation matrix (the top-left 3x3 of r)."""
+    r = np.asarray(r)[:3, :3]
+    w = math.sqrt(max(0.0, 1.0 + r[0, 0] + r[1, 1] + r[2, 2])) / 2.0
+    x = math.copysign(math.sqrt(max(0.0, 1.0 + r[0, 0] - r[1, 1] - r[2, 2])) / 2.0, r[2, 1] - r[1, 2])
+    y = math.copysign(math.sqrt(max(0.0, 1.0 - r[0, 0] + r[1, 1] - r[2, 2])) / 2.0, r[0, 2] - r[2, 0])
+    z = math.copysign(math.sqrt(max(0.0, 1.0 - r[0, 0] - r[1, 1] + r[2, 2])) / 2.0, r[1, 0] - r[0, 1])
+    return [x, y, z, w]

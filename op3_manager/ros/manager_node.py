@@ -10,16 +10,22 @@ import json
 import math
 import os
 import sys
+import time
+
+import numpy as np
 
 import rospy
+from geometry_msgs.msg import Point, PointStamped, PoseStamped, Quaternion
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, String
 from sensor_msgs.msg import JointState
 
+from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
+from op3_manager.robot.kinematics import quaternion_from_matrix
 from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.params import load_section, private
@@ -27,6 +33,13 @@ from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset,
                              SetJointModuleResponse, SetModule, SetModuleResponse)
 
 LOG = {1: rospy.loginfo, 2: rospy.logwarn, 3: rospy.logerr}
+
+
+def point_msg(stamp, frame, x, y, z):
+    msg = PointStamped()
+    msg.header.stamp, msg.header.frame_id = stamp, frame
+    msg.point = Point(float(x), float(y), float(z))
+    return msg
 
 
 class ManagerNode:
@@ -45,6 +58,7 @@ class ManagerNode:
         else:
             self.hardware = build_hardware(self.model, hw_cfg)
         self.manager = Manager(self.model, self.hardware, self.manager_cfg)
+        self.wall_start = time.monotonic()
         self.controller = self.manager.controller
         self.lockstep = self.manager.clock.lockstep
         self.duration = float(private('duration', 0.0))
@@ -64,6 +78,17 @@ class ManagerNode:
         }
         self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=10) if self.lockstep else None
         self._subscribe(topics)
+        self.results_dir = private('results_dir', '')
+        eval_cfg = load_section('evaluation.yaml', 'evaluation', '~evaluation')
+        self.judge = BalanceJudge(self.model.sole_size, eval_cfg)
+        self.truth_pub = {
+            'torso': rospy.Publisher('/op3/ground_truth/torso_pose', PoseStamped, queue_size=10),
+            'zmp': rospy.Publisher('/op3/ground_truth/zmp', PointStamped, queue_size=10),
+            'zmp_ref': rospy.Publisher('/op3/walking/zmp_reference', PointStamped, queue_size=10),
+            'zmp_mpc': rospy.Publisher('/op3/walking/zmp_command', PointStamped, queue_size=10),
+            'com_ref': rospy.Publisher('/op3/walking/com_reference', PointStamped, queue_size=10),
+            'phase': rospy.Publisher('/op3/walking/phase', String, queue_size=10),
+        }
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = float(self.manager_cfg.get('ini_pose_delay', 0.5)) if self.manager_cfg.get('ini_pose_at_start') else None
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
@@ -86,6 +111,8 @@ class ManagerNode:
                                                                  bytes(m.data))))
         sub(topics['enable_offset'], Bool, lambda m: self.command(lambda: c.enable_offsets(m.data)))
         sub(topics['ini_pose'], String, lambda m: self.command(lambda: self._base_pose(m.data)))
+        sub(topics['walking_command'], String, lambda m: self.command(lambda: self._walking_command(m.data)))
+        sub(topics['posture_command'], String, lambda m: self.command(lambda: self._posture_command(m.data)))
         rospy.Service(topics['get_present_joint_ctrl_modules'], GetJointModule, self._srv_get_modules)
         rospy.Service(topics['set_present_joint_ctrl_modules'], SetJointModule,
                       lambda r: SetJointModuleResponse(self.call(lambda: c.set_joint_modules(r.joint_name, r.module_name))))
@@ -131,6 +158,36 @@ class ManagerNode:
         self.controller.report(STATUS_INFO, base.name, text)
         return True, 'ok'
 
+    def _walking_command(self, command):
+        """/robotis/walking/command: start (gives the walking module the joints first) or stop."""
+        name = 'walking_module'
+        if name not in self.controller.modules:
+            return self.controller._refuse('walking command: no walking_module is configured')
+        if command == 'start':
+            ok, reason = self.controller.send_command(name, command)
+            if ok:
+                self.controller.enable_module(name)
+            return ok, reason
+        return self.controller.send_command(name, command)
+
+    def _posture_command(self, command):
+        """/robotis/posture/command: stand or sit, by the stand_module or the sit_module."""
+        target = {'stand': 'stand_module', 'sit': 'sit_module'}.get(command)
+        if target is None or target not in self.controller.modules:
+            return self.controller._refuse('posture command %r: stand or sit (with their modules configured)' % command)
+        ok, reason = self.controller.send_command(target, command)
+        if ok:
+            self.controller.enable_module(target)
+        return ok, reason
+
+    def activity(self):
+        """What the robot is doing, for the judge: from who owns the legs and whether it runs."""
+        owner = self.controller.owner.get('l_knee', 'none')
+        module = self.controller.modules.get(owner)
+        running = module is not None and module.is_running()
+        return {'stand_module': 'stand' if running else 'standing', 'walking_module': 'walk' if running else 'standing',
+                'sit_module': 'sit' if running else 'sitting'}.get(owner, 'wait')
+
     def report(self, level, module, text):
         self.controller.report(level, module, text)
 
@@ -161,9 +218,43 @@ class ManagerNode:
             if text:
                 self.pub['status'].publish(conv.status_msg(stamp, level, module, text))
                 LOG.get(level, rospy.loginfo)('[%s] %s' % (module, text))
+        truth = self.hardware.world.ground_truth()
+        if truth is not None:
+            self.judge.record(manager.now, truth, self.activity())
+            self._publish_truth(stamp, truth)
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
             self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
+
+    def _publish_truth(self, stamp, truth):
+        world = self.ros_cfg['world_frame_id']
+        pose = truth['torso_pose']
+        msg = PoseStamped()
+        msg.header.stamp, msg.header.frame_id = stamp, world
+        msg.pose.position = Point(*pose[:3, 3])
+        msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
+        self.truth_pub['torso'].publish(msg)
+        if truth['zmp'] is not None:
+            self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
+        walker = self.controller.modules.get('walking_module')
+        if walker is not None and walker.plan is not None and walker.log:
+            t, zmp_ref, zmp, com_ref, phase, step = walker.log[-1]
+            odom = self.ros_cfg['odom_frame_id']
+            self.truth_pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
+            self.truth_pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
+            self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *com_ref))
+            self.truth_pub['phase'].publish(String('%s %d' % (phase, step)))
+
+    def walk_results(self):
+        """The judge's summary against the last walk's plan (the walk frame's footsteps)."""
+        walker = self.controller.modules.get('walking_module')
+        plan = None if walker is None else (walker.plan or getattr(walker, 'finished_plan', None))
+        if plan is None:
+            return self.judge.summary()
+        steps = [(s.side, s.x, s.y) for s in plan.steps]
+        start = 0.5 * (plan.left.position + plan.right.position)
+        end = 0.5 * (plan.final_left.position + plan.final_right.position)
+        return self.judge.summary(steps, float(np.linalg.norm(end - start)))
 
     def spin(self):
         while not rospy.is_shutdown():
@@ -187,10 +278,14 @@ class ManagerNode:
                          summary['stages_ms'].get('cycle', {}).get('p99', math.nan)))
         for name, figures in sorted(summary['modules_ms'].items()):
             rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms' % (name, figures['mean'], figures['p99'], figures['max']))
-        if self.summary_file:
-            os.makedirs(os.path.dirname(os.path.abspath(self.summary_file)), exist_ok=True)
-            with open(self.summary_file, 'w') as f:
-                json.dump({'timing': summary, 'bus': vars(self.hardware.bus.stats)}, f, indent=2, default=str)
+        balance = self.walk_results()
+        result = {'timing': summary, 'bus': vars(self.hardware.bus.stats), 'balance': balance,
+                  'wall_seconds': time.monotonic() - self.wall_start, 'robot_seconds': self.manager.now}
+        result['real_time_factor'] = result['robot_seconds'] / max(result['wall_seconds'], 1e-9)
+        for path in [p for p in (self.summary_file,) if p]:
+            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+            with open(path, 'w') as f:
+                json.dump(result, f, indent=2, default=str)
         self.hardware.close()
 
 

@@ -1,0 +1,12 @@
+# How runs are judged on PyBullet's ground truth (never on the controller's references).
+evaluation:
+  contact_on: 5.0            # N of normal force above which a sole is in contact
+  contact_off: 1.0           # N below which it has lifted off
+  landing_settle: 0.05       # s after touchdown at which the landing position is taken
+  zmp_tolerance: 0.005       # m outside the support polygon still counted as inside
+  zmp_inside_ratio: 0.98     # fraction of samples that must be inside
+  max_tilt_deg: 20.0         # torso tilt never above this
+  min_torso_height: 0.20     # m, body_link above the ground while standing and walking
+  max_sole_tilt_deg: 5.0     # a sole in contact is flat within this
+  landing_tolerance: 0.015   # m between a landing and its planned footstep
+  distance_tolerance: 0.03   # m between the distance walked and the plan's

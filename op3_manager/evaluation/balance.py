@@ -1,0 +1,134 @@
+"""Judging a run on PyBullet's ground truth: falls, the measured ZMP against the support
+polygon, foot landings against the plan, the distance walked.
+
+Inputs are ground-truth snapshots (hardware/process.py: ground_truth) in the world frame, with
+a label of what the robot was doing ('stand', 'standing', 'walk', 'sit', or anything else);
+the plan's footsteps are in the walk frame, placed in the world by the feet's true poses when
+the walk started (origin between the soles, x along the left sole). Units: m, s, N, degrees.
+"""
+import math
+
+import numpy as np
+
+from op3_manager.robot.support import signed_distance, support_polygon
+
+
+def _yaw(pose):
+    return math.atan2(pose[1, 0], pose[0, 0])
+
+
+def _tilt_deg(pose):
+    return math.degrees(math.acos(max(-1.0, min(1.0, pose[2, 2]))))
+
+
+def walk_frame_in_world(left_pose, right_pose):
+    """The walk frame's world pose from the two soles' world poses at the walk's start."""
+    yaw = _yaw(left_pose)
+    m = np.eye(4)
+    c, s = math.cos(yaw), math.sin(yaw)
+    m[:2, :2] = [[c, -s], [s, c]]
+    m[:2, 3] = 0.5 * (left_pose[:2, 3] + right_pose[:2, 3])
+    return m
+
+
+class BalanceJudge:
+    def __init__(self, sole_size, params):
+        self.sole_size = tuple(sole_size)
+        self.p = dict(params)
+        self.samples = 0
+        self.zmp_inside = 0
+        self.zmp_worst = -np.inf
+        self.max_tilt = 0.0
+        self.min_height_standing = np.inf
+        self.max_sole_tilt = 0.0
+        self.non_sole_contacts = set()
+        self.in_contact = {'left': True, 'right': True}
+        self.pending_landing = {}
+        self.landings = {'left': [], 'right': []}
+        self.walk_start = None
+        self.start_middle = None
+        self.last_walk_middle = None
+        self.labels = set()
+
+    def record(self, t, truth, label):
+        """One cycle's ground truth while the robot does ``label``."""
+        self.labels.add(label)
+        torso = truth['torso_pose']
+        self.max_tilt = max(self.max_tilt, _tilt_deg(torso))
+        if label in ('standing', 'walk'):
+            self.min_height_standing = min(self.min_height_standing, torso[2, 3])
+        self.non_sole_contacts.update(truth['non_sole_contacts'])
+        soles = truth['sole_poses']
+        contact = []
+        for side in ('left', 'right'):
+            force = truth['feet'][side]['normal_force']
+            if self.in_contact[side] and force < self.p['contact_off']:
+                self.in_contact[side] = False
+            elif not self.in_contact[side] and force > self.p['contact_on']:
+                self.in_contact[side] = True
+                if label == 'walk':
+                    self.pending_landing[side] = t + self.p['landing_settle']
+            if side in self.pending_landing and t >= self.pending_landing[side]:
+                del self.pending_landing[side]
+                self.landings[side].append(soles[side][:2, 3].copy())
+            if force > self.p['contact_on']:
+                contact.append(soles[side])
+                self.max_sole_tilt = max(self.max_sole_tilt, _tilt_deg(soles[side]))
+        if label == 'walk' and self.walk_start is None:
+            self.walk_start = walk_frame_in_world(soles['left'], soles['right'])
+            self.start_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
+        if label == 'walk':
+            self.last_walk_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
+        self.samples += 1
+        zmp = truth['zmp']
+        if zmp is None or not contact:
+            distance = np.inf
+        else:
+            distance = signed_distance(support_polygon(contact, self.sole_size), zmp)
+        self.zmp_worst = max(self.zmp_worst, distance)
+        if distance <= self.p['zmp_tolerance']:
+            self.zmp_inside += 1
+
+    def summary(self, planned_steps=(), planned_distance=None):
+        """The verdicts and figures; planned_steps are (side, x, y) in the walk frame."""
+        out = {
+            'samples': self.samples,
+            'zmp_inside_ratio': self.zmp_inside / self.samples if self.samples else 0.0,
+            'zmp_worst_excursion_m': float(max(self.zmp_worst, 0.0)) if np.isfinite(self.zmp_worst) else None,
+            'max_torso_tilt_deg': self.max_tilt,
+            'min_torso_height_standing_m': None if not np.isfinite(self.min_height_standing) else float(self.min_height_standing),
+            'max_sole_tilt_in_contact_deg': self.max_sole_tilt,
+            'non_sole_ground_contacts': sorted(self.non_sole_contacts),
+        }
+        fell = bool(self.non_sole_contacts) or self.max_tilt > self.p['max_tilt_deg'] or (
+            out['min_torso_height_standing_m'] is not None and out['min_torso_height_standing_m'] < self.p['min_torso_height'])
+        out['fell'] = fell
+        landings = []
+        if self.walk_start is not None:
+            per_side = {'left': 0, 'right': 0}
+            for side, x, y in planned_steps:
+                planned = (self.walk_start @ np.array([x, y, 0.0, 1.0]))[:2]
+                i = per_side[side]
+                per_side[side] += 1
+                actual = self.landings[side][i] if i < len(self.landings[side]) else None
+                landings.append({'side': side, 'planned': planned.tolist(),
+                                 'landed': None if actual is None else actual.tolist(),
+                                 'error_m': None if actual is None else float(np.linalg.norm(actual - planned))})
+            out['distance_walked_m'] = float(np.linalg.norm(self.last_walk_middle - self.start_middle))
+        out['landings'] = landings
+        out['steps_taken'] = sum(1 for l in landings if l['landed'] is not None)
+        errors = [l['error_m'] for l in landings if l['error_m'] is not None]
+        out['max_landing_error_m'] = max(errors) if errors else None
+        out['extra_touchdowns'] = sum(len(v) for v in self.landings.values()) - out['steps_taken']
+        if planned_distance is not None:
+            out['planned_distance_m'] = planned_distance
+        verdicts = {
+            'no_fall': not fell,
+            'zmp_inside': out['zmp_inside_ratio'] >= self.p['zmp_inside_ratio'],
+            'landings': bool(landings) and all(e is not None and e <= self.p['landing_tolerance'] for e in
+                                               [l['error_m'] for l in landings]),
+            'distance': planned_distance is not None and 'distance_walked_m' in out and
+            abs(out['distance_walked_m'] - planned_distance) <= self.p['distance_tolerance'],
+        }
+        out['verdicts'] = verdicts
+        return out
