@@ -6,9 +6,14 @@
   <arg name="duration" default="22"/>
   <arg name="record" default="true"/>
   <arg name="gui" default="false"/>
+  <arg name="overlay" default="$(find op3_manager)/config/demo.yaml"/>
+  <arg name="required" default="true"/>
+  <arg name="output" default="screen"/>
   <include file="$(find op3_manager)/launch/op3_manager.launch">
     <arg name="gui" value="$(arg gui)"/>
-    <arg name="overlay" value="$(find op3_manager)/config/demo.yaml"/>
+    <arg name="overlay" value="$(arg overlay)"/>
+    <arg name="required" value="$(arg required)"/>
+    <arg name="output" value="$(arg output)"/>
     <arg name="duration" value="$(arg duration)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
     <arg name="summary_file" value="$(arg results_dir)/summary.json"/>

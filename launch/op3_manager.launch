@@ -15,11 +15,12 @@
   <arg name="duration" default="0"/>
   <arg name="summary_file" default=""/>
   <arg name="output" default="screen"/>
+  <arg name="required" default="true"/>  <!-- the launch ends when the manager does -->
 
   <param name="use_sim_time" value="$(eval not realtime)"/>
   <param name="robot_description" textfile="$(find op3_manager)/urdf/op3.urdf"/>
 
-  <node pkg="op3_manager" type="op3_manager" name="op3_manager" output="$(arg output)" required="true">
+  <node pkg="op3_manager" type="op3_manager" name="op3_manager" output="$(arg output)" required="$(arg required)">
     <rosparam file="$(arg config)" command="load"/>
     <rosparam file="$(arg hardware_config)" command="load"/>
     <rosparam if="$(eval overlay != '')" file="$(arg overlay)" command="load"/>

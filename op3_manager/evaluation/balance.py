@@ -40,7 +40,7 @@ class BalanceJudge:
         self.zmp_worst = -np.inf
         self.max_tilt = 0.0
         self.min_height_standing = np.inf
-        self.max_sole_tilt = 0.0
+        self.max_sole_tilt = {}
         self.non_sole_contacts = set()
         self.in_contact = {'left': True, 'right': True}
         self.pending_landing = {}
@@ -73,7 +73,7 @@ class BalanceJudge:
                 self.landings[side].append(soles[side][:2, 3].copy())
             if force > self.p['contact_on']:
                 contact.append(soles[side])
-                self.max_sole_tilt = max(self.max_sole_tilt, _tilt_deg(soles[side]))
+                self.max_sole_tilt[label] = max(self.max_sole_tilt.get(label, 0.0), _tilt_deg(soles[side]))
         if label == 'walk' and self.walk_start is None:
             self.walk_start = walk_frame_in_world(soles['left'], soles['right'])
             self.start_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
@@ -97,7 +97,7 @@ class BalanceJudge:
             'zmp_worst_excursion_m': float(max(self.zmp_worst, 0.0)) if np.isfinite(self.zmp_worst) else None,
             'max_torso_tilt_deg': self.max_tilt,
             'min_torso_height_standing_m': None if not np.isfinite(self.min_height_standing) else float(self.min_height_standing),
-            'max_sole_tilt_in_contact_deg': self.max_sole_tilt,
+            'max_sole_tilt_in_contact_deg': dict(self.max_sole_tilt),
             'non_sole_ground_contacts': sorted(self.non_sole_contacts),
         }
         fell = bool(self.non_sole_contacts) or self.max_tilt > self.p['max_tilt_deg'] or (

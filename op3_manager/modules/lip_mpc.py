@@ -36,7 +36,7 @@ class LipModel:
 class AxisMpc:
     """The QP of one axis. ``solve(state, last_zmp, z_ref, z_min, z_max, tail)`` returns Z."""
 
-    def __init__(self, lip, horizon, beta, solver_eps=1e-9):
+    def __init__(self, lip, horizon, beta, solver_eps=1e-9, max_iter=1000):
         self.lip = lip
         self.n = int(horizon)
         n = self.n
@@ -52,6 +52,10 @@ class AxisMpc:
         self.qp.settings.eps_abs = solver_eps
         self.qp.settings.eps_rel = 0.0
         self.qp.settings.verbose = False
+        # a real-time bound: an infeasible problem (a state the box cannot capture) must not
+        # run for seconds; its best iterate is used and the status says so
+        self.qp.settings.max_iter = int(max_iter)
+        self.qp.settings.max_iter_in = int(max_iter)
         self.qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         self._initialised = False
         self.last_solution = None
@@ -73,6 +77,7 @@ class AxisMpc:
         self.qp.solve()
         self.last_solution = np.array(self.qp.results.x)
         self.status = self.qp.results.info.status
+        self.solved = self.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
         return self.last_solution
 
     def stability_residual(self, state, tail, zmp):

@@ -105,6 +105,7 @@ class WalkingModule(MotionModule):
         self.com_height = float(self.p['lip_height'])
         self.t = 0.0
         self.cycle = 0
+        self.unsolved = 0
         self._sample_plan()
         self.landed = []
         self.touchdown = None
@@ -151,6 +152,11 @@ class WalkingModule(MotionModule):
                                      self.zmp_tails[k + n, axis])
             zmp0[axis] = z[0]
             self.state[axis] = self.lip.step(self.state[axis], z[0])
+            if not self.mpc[axis].solved:
+                self.unsolved += 1
+                if self.unsolved == 1 or self.unsolved % 125 == 0:
+                    self.publish_status(STATUS_WARN, 'walking: the %s-axis MPC is not solved (%s), %d times so far'
+                                        % ('xy'[axis], self.mpc[axis].status, self.unsolved))
         self.last_zmp = zmp0
         return zmp0, refs[0]
 

@@ -1,0 +1,33 @@
+"""Benchmark: the demonstration in lockstep (wait, stand, ten steps, sit; 22 s of robot time),
+headless, as `make demo` runs it without the bag: its real-time factor and the walking
+module's whole cycle (kinematics + both MPC QPs + kinematic control). Targets: demo at least
+5x faster than real time; walking cycle p99 under 2 ms."""
+import json
+import os
+import subprocess
+import tempfile
+
+from common import write_result
+
+
+def main():
+    out = tempfile.mkdtemp(prefix='op3_bench_demo_')
+    env = dict(os.environ, ROS_HOME=os.path.join(out, 'ros_home'))
+    subprocess.run(['roslaunch', 'op3_manager', 'demo.launch', 'results_dir:=%s' % out, 'record:=false', 'output:=log'],
+                   check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(os.path.join(out, 'summary.json')) as f:
+        summary = json.load(f)
+    modules = summary['timing']['modules_ms']
+    walking = modules['walking_module']
+    write_result('demo', {
+        'robot_seconds': summary['robot_seconds'], 'wall_seconds': summary['wall_seconds'],
+        'real_time_factor': summary['real_time_factor'], 'target_real_time_factor': 5.0,
+        'walking_cycle_ms': {k: walking[k] for k in ('p50', 'p99', 'max', 'mean')}, 'target_walking_p99_ms': 2.0,
+        'manager_cycle_ms': {k: summary['timing']['stages_ms']['cycle'][k] for k in ('p50', 'p99', 'max')},
+        'meets_targets': summary['real_time_factor'] >= 5.0 and walking['p99'] < 2.0,
+        'balance_verdicts': summary['balance']['verdicts'],
+    })
+
+
+if __name__ == '__main__':
+    main()

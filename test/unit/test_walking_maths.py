@@ -1,0 +1,134 @@
+"""IS-MPC, footstep plans, swing trajectories and polynomials (pure maths, no ROS, no physics)."""
+import math
+
+import numpy as np
+import piqp
+import pytest
+
+from op3_manager import config as cfg
+from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
+from op3_manager.modules.lip_mpc import AxisMpc, LipModel, anticipative_tail
+from op3_manager.modules.swing import swing_height_profile, swing_pose
+from op3_manager.modules.trajectory import cubic_blend, minimum_jerk
+
+WALK = cfg.load_yaml('walking.yaml')['walking']
+DELTA = 0.008
+
+
+@pytest.fixture(scope='module')
+def plan():
+    return straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475), WALK)
+
+
+@pytest.fixture(scope='module')
+def lip():
+    return LipModel(WALK['lip_height'], WALK['gravity'], DELTA)
+
+
+def test_lip_step_is_the_exact_solution(lip):
+    x0, v0, z = 0.01, 0.05, 0.02
+    eta = lip.eta
+    t = DELTA
+    exact_x = z + (x0 - z) * math.cosh(eta * t) + v0 / eta * math.sinh(eta * t)
+    exact_v = (x0 - z) * eta * math.sinh(eta * t) + v0 * math.cosh(eta * t)
+    assert np.allclose(lip.step(np.array([x0, v0]), z), [exact_x, exact_v], atol=1e-15)
+    assert eta == pytest.approx(6.517, abs=1e-3)
+
+
+def test_plan_of_the_seed(plan):
+    assert len(plan.steps) == 10
+    assert [s.side for s in plan.steps[:2]] == ['left', 'right']
+    stride = WALK['v_x'] * (WALK['t_ss'] + WALK['t_ds'])
+    assert stride == pytest.approx(0.06)
+    assert plan.final_left.x == pytest.approx(0.36) and plan.final_right.x == pytest.approx(0.36)
+    assert plan.steps[0].x == 0.0 and plan.steps[3].x == pytest.approx(0.06)
+    assert plan.duration == pytest.approx(0.64 + 10 * 0.40 + 9 * 0.24 + 0.64)
+    ss = [p for p in plan.phases if p.kind == 'ss']
+    assert len(ss) == 10 and all(p.duration == pytest.approx(0.40) for p in ss)
+    # the ZMP reference: on the support foot in single support, between the feet in double support
+    first = ss[0]
+    assert np.allclose(plan.zmp_reference(first.start + 0.2), first.support.position)
+    assert np.allclose(plan.zmp_reference(0.0), [0.0, 0.0])
+    assert np.allclose(plan.zmp_reference(plan.duration + 1.0), [0.36, 0.0])
+
+
+def walk_problems(plan, lip):
+    """Every cycle's QP of a walk along the plan (the MPC's own prediction as its state)."""
+    n = WALK['horizon']
+    samples = sampled_zmp_reference(plan, DELTA, n + 1)
+    tails = discounted_tails(samples, math.exp(-lip.eta * DELTA))
+    box = WALK['zmp_box'][0]
+    for k in range(int(plan.duration / DELTA)):
+        refs = samples[k:k + n, 0]
+        yield refs, refs - box, refs + box, tails[k + n, 0]
+
+
+def solve_independently(mpc, state, last_zmp, refs, lo, hi, tail):
+    """The same QP through PIQP (interior point), to a tight tolerance."""
+    g, a, b, lo, hi = mpc.problem(state, last_zmp, refs, lo, hi, tail)
+    solver = piqp.DenseSolver()
+    solver.settings.eps_abs = 1e-11
+    solver.settings.eps_rel = 1e-12
+    solver.setup(mpc.hessian, g, a, b, None, None, None, lo, hi)
+    assert solver.solve() == piqp.PIQP_SOLVED
+    return np.array(solver.result.x)
+
+
+def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(plan, lip):
+    """Every cycle of the plan: solved, inside the ZMP box, the stability constraint met to
+    1e-9; every 40th cycle also matches PIQP to 1e-6."""
+    mpc = AxisMpc(lip, WALK['horizon'], WALK['beta'])
+    state, last = np.array([0.0, 0.0]), 0.0
+    worst_residual, worst_difference, compared = 0.0, 0.0, 0
+    for k, (refs, lo, hi, tail) in enumerate(walk_problems(plan, lip)):
+        z = mpc.solve(state, last, refs, lo, hi, tail)
+        assert mpc.solved, k
+        worst_residual = max(worst_residual, mpc.stability_residual(state, tail, z))
+        assert np.all(z >= lo - 1e-9) and np.all(z <= hi + 1e-9)
+        if k % 40 == 0:
+            worst_difference = max(worst_difference, np.abs(z - solve_independently(mpc, state, last, refs, lo, hi, tail)).max())
+            compared += 1
+        state, last = lip.step(state, z[0]), z[0]
+    assert compared > 20
+    assert worst_difference < 1e-6
+    assert worst_residual < 1e-9
+    assert abs(state[0] - 0.36) < 0.01 and abs(state[1]) < 0.05  # the CoM ends over the final feet
+
+
+def test_an_uncapturable_state_is_reported_within_the_iteration_bound(plan, lip):
+    mpc = AxisMpc(lip, WALK['horizon'], WALK['beta'], max_iter=200)
+    refs, lo, hi, tail = next(walk_problems(plan, lip))
+    mpc.solve(np.array([0.0, 2.0]), 0.0, refs, lo, hi, tail)  # 2 m/s: no ZMP in the box stops that
+    assert not mpc.solved
+
+
+def test_anticipative_tail_recursion_equals_the_sum(lip):
+    decay = math.exp(-lip.eta * DELTA)
+    samples = np.sin(np.arange(300) * 0.05)
+    tails = discounted_tails(samples, decay)
+    for k in (0, 17, 299):
+        assert tails[k] == pytest.approx(anticipative_tail(samples[k:], decay), abs=1e-12)
+
+
+def test_polynomials_meet_their_boundary_conditions():
+    for profile in (cubic_blend, minimum_jerk):
+        assert profile(0.0, 2.0) == (0.0, 0.0)
+        assert profile(2.0, 2.0) == (1.0, 0.0)
+        eps = 1e-6
+        assert profile(eps, 2.0)[1] == pytest.approx(0.0, abs=1e-4)
+        assert profile(2.0 - eps, 2.0)[1] == pytest.approx(0.0, abs=1e-4)
+        assert profile(1.0, 2.0)[0] == pytest.approx(0.5)
+    z0, dz0 = swing_height_profile(0.0)
+    z1, dz1 = swing_height_profile(1.0)
+    assert (z0, dz0, z1, dz1) == (0.0, 0.0, 0.0, 0.0)
+    assert swing_height_profile(0.5)[0] == pytest.approx(1.0)
+
+
+def test_swing_pose_from_lift_off_to_touch_down():
+    start, target = Footstep('left', 0.0, 0.05, 0.0), Footstep('left', 0.06, 0.05, 0.2)
+    pos, vel = swing_pose(start, target, 0.032, 0.0, 0.4)
+    assert np.allclose(pos, [0.0, 0.05, 0.0, 0.0]) and np.allclose(vel, 0.0)
+    pos, vel = swing_pose(start, target, 0.032, 0.4, 0.4)
+    assert np.allclose(pos, [0.06, 0.05, 0.0, 0.2]) and np.allclose(vel, 0.0)
+    pos, _ = swing_pose(start, target, 0.032, 0.2, 0.4)
+    assert pos[2] == pytest.approx(0.032)
