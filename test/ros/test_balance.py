@@ -26,8 +26,12 @@ class Balance(unittest.TestCase):
     def setUpClass(cls):
         cls.status = StatusWatcher()
         path = rospy.get_param('~summary_file')
+        started = time.time()
         deadline = time.monotonic() + float(rospy.get_param('~timeout', 600.0))
-        while not os.path.exists(path) and time.monotonic() < deadline:
+
+        def written():  # by this run, not left over from an earlier one
+            return os.path.exists(path) and os.path.getmtime(path) >= started
+        while not written() and time.monotonic() < deadline:
             time.sleep(0.5)
         time.sleep(0.5)
         with open(path) as f:
@@ -41,8 +45,7 @@ class Balance(unittest.TestCase):
                  b['steps_taken'], b['max_landing_error_m'], cls.summary['real_time_factor']))
 
     def test_sequence_completed(self):
-        self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_INFO, 'sequence: complete', 5.0)
-                             or (self.balance['steps_taken'] == int(rospy.get_param('~expected_steps')) and None))
+        self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_INFO, 'sequence: complete', 5.0))
         self.assertEqual(self.balance['steps_taken'], int(rospy.get_param('~expected_steps')))
 
     def test_no_fall(self):
