@@ -2,7 +2,8 @@
 """rostest node: the real-time manager's period from header stamps of present_joint_states.
 
 Each stamp is the wall time at which a cycle woke up; the period error is |consecutive stamp
-difference - 8 ms|. Prints p50 / p99 / max. The median and the mean period are asserted. The p99
+difference - 8 ms|. Prints p50 / p99 / max. The median period error and the absence of catch-up bursts are asserted (the mean period is
+printed: on a machine that stalls, the overrun policy lengthens it). The p99
 bound (1 ms) is asserted when this machine can meet it at all: an idle loop with the same clock
 policy is measured right after, and if *its* p99 is already over the bound (a virtual machine
 that stalls its vCPU), the check is reported as skipped with both figures (the results file
@@ -22,6 +23,7 @@ CYCLE = 0.008
 WINDOW_S = 10.0
 P99_LIMIT_S = 0.001
 P50_LIMIT_S = 0.0002
+OVERRUN_RESET_S = 0.003
 
 
 class Jitter(unittest.TestCase):
@@ -45,9 +47,10 @@ class Jitter(unittest.TestCase):
         self.assertGreater(len(self.periods), 0.8 * WINDOW_S / CYCLE)
         self.assertLess(np.percentile(self.error, 50), P50_LIMIT_S)
 
-    def test_mean_period(self):
-        # the ROBOTIS overrun policy lengthens a late cycle by 3 ms instead of catching up
-        self.assertLess(abs(self.periods.mean() - CYCLE), 0.1 * CYCLE)
+    def test_no_catch_up_burst(self):
+        # after an overrun the ROBOTIS policy sets the next deadline 3 ms after the late wake-up:
+        # no period is shorter than that (less 1 ms of wake-up jitter), never a burst of cycles
+        self.assertGreater(self.periods.min(), OVERRUN_RESET_S - P99_LIMIT_S)
 
     def test_p99_period_error(self):
         idle_p99 = np.percentile(self.idle, 99)
