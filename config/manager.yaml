@@ -33,6 +33,7 @@ ros:
   imu_frame_id: imu_link
   world_frame_id: world
   odom_frame_id: odom
+  markers_every: 5           # cycles between MarkerArray messages (25 Hz)
   topics:
     enable_ctrl_module: /robotis/enable_ctrl_module
     set_joint_ctrl_modules: /robotis/set_joint_ctrl_modules

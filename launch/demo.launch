@@ -18,9 +18,7 @@
     <arg name="results_dir" value="$(arg results_dir)"/>
     <arg name="summary_file" value="$(arg results_dir)/summary.json"/>
   </include>
-  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="log"
-        args="-O $(arg results_dir)/demo.bag /clock /tf /tf_static /robotis/present_joint_states /robotis/goal_joint_states
-              /joint_states /robotis/open_cr/imu /robotis/status /robotis/present_joint_ctrl_modules /diagnostics
-              /op3/ground_truth/torso_pose /op3/ground_truth/zmp /op3/walking/zmp_reference /op3/walking/zmp_command
-              /op3/walking/com_reference /op3/walking/phase"/>
+  <include if="$(arg record)" file="$(find op3_manager)/launch/record.launch">
+    <arg name="bag" value="$(arg results_dir)/demo.bag"/>
+  </include>
 </launch>

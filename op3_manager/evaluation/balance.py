@@ -89,6 +89,17 @@ class BalanceJudge:
         if distance <= self.p['zmp_tolerance']:
             self.zmp_inside += 1
 
+    def landed_poses(self):
+        """Every landing so far as a flat 4x4 world pose at the sole's position (both feet, in
+        the order they happened per foot: left ones first)."""
+        out = []
+        for side in ('left', 'right'):
+            for p in self.landings[side]:
+                m = np.eye(4)
+                m[:2, 3] = p
+                out.append(m)
+        return out
+
     def summary(self, planned_steps=(), planned_distance=None):
         """The verdicts and figures; planned_steps are (side, x, y) in the walk frame."""
         out = {

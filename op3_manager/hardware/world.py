@@ -240,7 +240,19 @@ class PyBulletWorld(JointBackend):
             'zmp': self.zmp(contacts),
             'non_sole_contacts': self.non_sole_ground_contacts(contacts),
             'normal_force': sum(c[2] for c in contacts),
+            'com': self.center_of_mass(),
         }
+
+    def center_of_mass(self):
+        """The whole body's centre of mass (world, m), from PyBullet's link states."""
+        c = self.client
+        pos, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        if not hasattr(self, '_masses'):
+            self._masses = np.array([pybullet.getDynamicsInfo(self.body, i, physicsClientId=c)[0]
+                                     for i in range(-1, pybullet.getNumJoints(self.body, physicsClientId=c))])
+        states = pybullet.getLinkStates(self.body, list(range(len(self._masses) - 1)), physicsClientId=c)
+        points = np.vstack([pos] + [s[0] for s in states])
+        return self._masses @ points / self._masses.sum()
 
     def push(self, force, duration):
         """Push the torso with a world-frame force (N) at its centre of mass for duration (s);

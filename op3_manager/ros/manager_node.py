@@ -15,9 +15,11 @@ import time
 import numpy as np
 
 import rospy
-from geometry_msgs.msg import Point, PointStamped, PoseStamped, Quaternion
+import tf2_ros
+from geometry_msgs.msg import Point, PointStamped, PoseArray, PoseStamped, Quaternion, TransformStamped
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Bool, String
+from std_msgs.msg import Bool, Float64, String
+from visualization_msgs.msg import MarkerArray
 from sensor_msgs.msg import JointState
 
 from op3_manager.evaluation.balance import BalanceJudge
@@ -29,6 +31,7 @@ from op3_manager.robot.kinematics import quaternion_from_matrix
 from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.params import load_section, private
+from op3_manager.ros.visualization import pose_array, walk_markers
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
                              SetJointModuleResponse, SetModule, SetModuleResponse)
 
@@ -88,7 +91,16 @@ class ManagerNode:
             'zmp_mpc': rospy.Publisher('/op3/walking/zmp_command', PointStamped, queue_size=10),
             'com_ref': rospy.Publisher('/op3/walking/com_reference', PointStamped, queue_size=10),
             'phase': rospy.Publisher('/op3/walking/phase', String, queue_size=10),
+            'com': rospy.Publisher('/op3/ground_truth/com', PointStamped, queue_size=10),
+            'footsteps': rospy.Publisher('/op3/walking/footsteps', PoseArray, queue_size=1, latch=True),
+            'landings': rospy.Publisher('/op3/ground_truth/landings', PoseArray, queue_size=1, latch=True),
+            'markers': rospy.Publisher('/op3/markers', MarkerArray, queue_size=5),
+            'cycle_time': rospy.Publisher('/op3/manager/cycle_time', Float64, queue_size=10),
         }
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.markers_every = int(self.ros_cfg.get('markers_every', 5))
+        self._published_plan = None
+        self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = float(self.manager_cfg.get('ini_pose_delay', 0.5)) if self.manager_cfg.get('ini_pose_at_start') else None
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
@@ -226,9 +238,34 @@ class ManagerNode:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
             self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
 
+    def _transform(self, stamp, parent, child, pose):
+        t = TransformStamped()
+        t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = (float(v) for v in pose[:3, 3])
+        t.transform.rotation = Quaternion(*quaternion_from_matrix(pose))
+        return t
+
     def _publish_truth(self, stamp, truth):
         world = self.ros_cfg['world_frame_id']
+        odom = self.ros_cfg['odom_frame_id']
         pose = truth['torso_pose']
+        world_from_odom = self.judge.walk_start if self.judge.walk_start is not None else np.eye(4)
+        self.tf.sendTransform([self._transform(stamp, world, self.frame_id, pose),
+                               self._transform(stamp, world, odom, world_from_odom)])
+        self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
+        self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
+        walker = self.controller.modules.get('walking_module')
+        plan = None if walker is None else walker.plan
+        if plan is not None and plan is not self._published_plan:
+            self._published_plan = plan
+            self.truth_pub['footsteps'].publish(pose_array(odom, stamp, [s.pose() for s in plan.steps]))
+        landings = self.judge.landed_poses()
+        if len(landings) != self._published_landings:
+            self._published_landings = len(landings)
+            self.truth_pub['landings'].publish(pose_array(world, stamp, landings))
+        if self.manager.cycle_index % self.markers_every == 0:
+            self.truth_pub['markers'].publish(walk_markers(stamp, truth, walker, self.model.sole_size, landings,
+                                                           self.judge.p['contact_on'], world, odom))
         msg = PoseStamped()
         msg.header.stamp, msg.header.frame_id = stamp, world
         msg.pose.position = Point(*pose[:3, 3])
