@@ -14,3 +14,4 @@ export ROS_HOME="$root/build/ros_home"
 echo "demo: running the manager with the simulated OP3 (results in $out)"
 roslaunch op3_manager demo.launch results_dir:="$out" || { echo "demo: FAILED (see $ROS_HOME/log)"; exit 1; }
 python -m op3_manager.tools.demo_report "$out" || exit 1
+python -m op3_manager.tools.report "$out/demo.bag" "$out/report" || exit 1

@@ -31,7 +31,7 @@ def _point(p):
     return Point(float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else 0.0)
 
 
-def sphere(ns, frame, stamp, position, size=0.02):
+def sphere(ns, frame, stamp, position, size=0.03):
     m = _marker(ns, 0, Marker.SPHERE, frame, stamp, COLORS[ns], (size, size, size))
     m.pose.position = _point(position)
     return m
@@ -72,7 +72,7 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
         contact = [truth['sole_poses'][s] for s in ('left', 'right') if truth['feet'][s]['normal_force'] > contact_force]
         if contact:
             hull = support_polygon(contact, sole_size)
-            line = _marker('support', 0, Marker.LINE_STRIP, world, stamp, COLORS['support'], (0.003, 0.0, 0.0))
+            line = _marker('support', 0, Marker.LINE_STRIP, world, stamp, COLORS['support'], (0.005, 0.0, 0.0))
             line.points = [_point(p) for p in list(hull) + [hull[0]]]
             markers.append(line)
     markers += footstep_boxes('landed', world, stamp, landed_world, sole_size)
