@@ -33,7 +33,9 @@ ros:
   imu_frame_id: imu_link
   world_frame_id: world
   odom_frame_id: odom
-  markers_every: 5           # cycles between MarkerArray messages (25 Hz)
+  ground_truth_every: 2      # cycles between ground-truth, walking-reference and tf messages (62.5 Hz)
+  markers_every: 5           # ground-truth publications between MarkerArray messages (12.5 Hz)
+  publish_synchronously: true  # per-cycle topics without rospy's sender threads (see manager_node.py)
   topics:
     enable_ctrl_module: /robotis/enable_ctrl_module
     set_joint_ctrl_modules: /robotis/set_joint_ctrl_modules

@@ -71,34 +71,35 @@ class ManagerNode:
         self.imu_frame = self.ros_cfg['imu_frame_id']
         self.timeout = float(self.ros_cfg['command_timeout'])
         self.pub = {
-            'present': rospy.Publisher(topics['present_joint_states'], JointState, queue_size=10),
-            'goal': rospy.Publisher(topics['goal_joint_states'], JointState, queue_size=10),
-            'joint_states': rospy.Publisher(topics['joint_states'], JointState, queue_size=10),
+            'present': self._publisher(topics['present_joint_states'], JointState),
+            'goal': self._publisher(topics['goal_joint_states'], JointState),
+            'joint_states': self._publisher(topics['joint_states'], JointState),
             'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10, latch=True),
             'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
-            'imu': rospy.Publisher(topics['imu'], conv.Imu, queue_size=10),
-            'diagnostics': rospy.Publisher(topics['diagnostics'], conv.DiagnosticArray, queue_size=10),
+            'imu': self._publisher(topics['imu'], conv.Imu),
+            'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
         }
-        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=10) if self.lockstep else None
+        self.clock_pub = self._publisher('/clock', Clock) if self.lockstep else None
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
         eval_cfg = load_section('evaluation.yaml', 'evaluation', '~evaluation')
         self.judge = BalanceJudge(self.model.sole_size, eval_cfg)
         self.truth_pub = {
-            'torso': rospy.Publisher('/op3/ground_truth/torso_pose', PoseStamped, queue_size=10),
-            'zmp': rospy.Publisher('/op3/ground_truth/zmp', PointStamped, queue_size=10),
-            'zmp_ref': rospy.Publisher('/op3/walking/zmp_reference', PointStamped, queue_size=10),
-            'zmp_mpc': rospy.Publisher('/op3/walking/zmp_command', PointStamped, queue_size=10),
-            'com_ref': rospy.Publisher('/op3/walking/com_reference', PointStamped, queue_size=10),
-            'phase': rospy.Publisher('/op3/walking/phase', String, queue_size=10),
-            'com': rospy.Publisher('/op3/ground_truth/com', PointStamped, queue_size=10),
+            'torso': self._publisher('/op3/ground_truth/torso_pose', PoseStamped),
+            'zmp': self._publisher('/op3/ground_truth/zmp', PointStamped),
+            'zmp_ref': self._publisher('/op3/walking/zmp_reference', PointStamped),
+            'zmp_mpc': self._publisher('/op3/walking/zmp_command', PointStamped),
+            'com_ref': self._publisher('/op3/walking/com_reference', PointStamped),
+            'phase': self._publisher('/op3/walking/phase', String),
+            'com': self._publisher('/op3/ground_truth/com', PointStamped),
             'footsteps': rospy.Publisher('/op3/walking/footsteps', PoseArray, queue_size=1, latch=True),
             'landings': rospy.Publisher('/op3/ground_truth/landings', PoseArray, queue_size=1, latch=True),
-            'markers': rospy.Publisher('/op3/markers', MarkerArray, queue_size=5),
-            'cycle_time': rospy.Publisher('/op3/manager/cycle_time', Float64, queue_size=10),
+            'markers': self._publisher('/op3/markers', MarkerArray),
+            'cycle_time': self._publisher('/op3/manager/cycle_time', Float64),
         }
         self.tf = tf2_ros.TransformBroadcaster()
         self.markers_every = int(self.ros_cfg.get('markers_every', 5))
+        self.truth_every = int(self.ros_cfg.get('ground_truth_every', 1))
         self._published_plan = None
         self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
@@ -108,6 +109,13 @@ class ManagerNode:
                        list(self.controller.modules)))
 
     # ----------------------------------------------------------------- interface
+    def _publisher(self, topic, msg_type):
+        """A publisher of a per-cycle topic. rospy's queued publishers hand every message to a
+        sender thread and yield the GIL to it, which costs ~0.1 ms a message here; a synchronous
+        one (``ros.publish_synchronously: true``, the default) writes to the sockets in the loop."""
+        queue = None if self.ros_cfg.get('publish_synchronously', True) else 10
+        return rospy.Publisher(topic, msg_type, queue_size=queue)
+
     def _subscribe(self, topics):
         c = self.controller
         sub = rospy.Subscriber
@@ -233,7 +241,8 @@ class ManagerNode:
         truth = self.hardware.world.ground_truth()
         if truth is not None:
             self.judge.record(manager.now, truth, self.activity())
-            self._publish_truth(stamp, truth)
+            if manager.cycle_index % self.truth_every == 0:
+                self._publish_truth(stamp, truth)
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
             self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
@@ -263,7 +272,7 @@ class ManagerNode:
         if len(landings) != self._published_landings:
             self._published_landings = len(landings)
             self.truth_pub['landings'].publish(pose_array(world, stamp, landings))
-        if self.manager.cycle_index % self.markers_every == 0:
+        if self.manager.cycle_index % (self.markers_every * self.truth_every) == 0:
             self.truth_pub['markers'].publish(walk_markers(stamp, truth, walker, self.model.sole_size, landings,
                                                            self.judge.p['contact_on'], world, odom))
         msg = PoseStamped()
