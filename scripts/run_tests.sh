@@ -2,18 +2,11 @@
 # The test command: set-up, every pytest unit test, every rostest suite, one closing line.
 # Exits non-zero if anything failed or if no test ran.
 set -o pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$root"
-bash scripts/setup.sh || exit 1
 # shellcheck disable=SC1091
-source .venv/bin/activate
-# shellcheck disable=SC1091
-source build/devel/setup.bash
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 results="$root/build/test_results"
 rm -rf "$results"; mkdir -p "$results"
-export ROS_HOME="$root/build/ros_home"
-export ROS_LOG_DIR="$ROS_HOME/log"
 status=0
 broken=()
 
