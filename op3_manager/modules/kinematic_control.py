@@ -109,27 +109,31 @@ class KinematicController:
         return goals
 
     def deflection(self, q_measured, support, support_weight=1.0):
-        """How far (rad) each leg servo gives under the robot's weight, to add to its goal so that
-        the joint ends where it was commanded: tau = M g dc_z/dq (the static torque that holds
-        the robot, from the CoM Jacobian of the tree rooted at the sole carrying it), over the
-        P loop's stiffness, on the joints named in ``joints`` (by default the pitch joints: the
-        roll joints of two feet on the ground close a chain whose load split the model cannot
-        know, and compensating them pushes the feet apart). support_weight: the share carried by ``support`` (double support
-        splits it; the rest is carried by the other foot)."""
+        """How far (rad) each leg servo gives under load, to add to its goal so that the joint
+        ends where it was commanded: the static torque over the P loop's stiffness, on the joints
+        named in ``joints``. A leg on the ground carries its share of the weight as a vertical
+        force at its sole: tau = -J_sole^T F (J_sole the sole's position Jacobian from the torso),
+        which is right in double support too, where the CoM is not above either foot; in single
+        support the swing leg carries its own links' weight (from the CoM Jacobian of the tree
+        rooted at the support sole). support_weight: the share on ``support``."""
         q = np.asarray(q_measured, dtype=float).copy()
         q[self.leg_index] = self.q_cmd
-        other = 'right' if support == 'left' else 'left'
+        frames = self.kin.frames(q)
+        task = self.kin.support_task(q, support, frames)
+        up = task.torso_rotation.T[:, 2]  # the vertical, in torso axes (the support sole is flat)
+        weight = self.kin.total_mass * self.gravity
         torque = np.zeros(12)
+        other = 'right' if support == 'left' else 'left'
         for side, share in ((support, support_weight), (other, 1.0 - support_weight)):
             if share <= 1e-6:
                 continue
-            task = self.kin.support_task(q, side)
             cols = slice(0, 6) if side == 'left' else slice(6, 12)
-            # the leg standing on this sole carries ``share`` of the weight; the other leg only its own
-            full = self.kin.total_mass * self.gravity * task.com_jacobian[2]
-            torque[cols] += share * full[cols]
-            if side == support and support_weight >= 1.0 - 1e-6 and self.compensate_swing:
-                swing_cols = slice(6, 12) if side == 'left' else slice(0, 6)
-                torque[swing_cols] += full[swing_cols]
+            links = self.kin.leg_links[side]
+            axes = (frames[links, :3, :3] @ self.kin.axis[links, :, None])[:, :, 0]
+            lever = frames[self.kin.sole_index[side], :3, 3] - frames[links, :3, 3]
+            torque[cols] = -np.cross(axes, lever) @ (share * weight * up)
+        if support_weight >= 1.0 - 1e-6 and self.compensate_swing:
+            swing_cols = slice(6, 12) if support == 'left' else slice(0, 6)
+            torque[swing_cols] = weight * task.com_jacobian[2][swing_cols]
         return self.compensated * torque / self.stiffness
 
