@@ -54,10 +54,6 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
             return
 
 
-class _Tables(dict):
-    """Control tables with the layout only (for validation in the manager's process)."""
-
-
 class ProcessBus:
     """The manager-side bus: writes are queued locally and shipped with the cycle request."""
 
@@ -111,7 +107,8 @@ class HardwareProcess:
     def __init__(self, model, hw_cfg, backend='pybullet', initial_q=None):
         device = load_device(hw_cfg['servo'])
         layout = ControlTableLayout(device['control_table'])
-        tables = _Tables({j.name: ControlTable(layout, {'ID': j.dxl_id}) for j in model.joints})
+        # tables with the layout only, for the controller's validation of raw writes
+        tables = {j.name: ControlTable(layout, {'ID': j.dxl_id}) for j in model.joints}
         ctx = mp.get_context('spawn')
         self._conn, child = ctx.Pipe()
         self._proc = ctx.Process(target=_serve, args=(child, model.config, hw_cfg, backend, initial_q), daemon=True)

@@ -70,9 +70,6 @@ class KinematicController:
         """Start integrating from a full joint vector (rad)."""
         self.q_cmd = np.asarray(q_measured, dtype=float)[self.leg_index].copy()
 
-    def measured_task(self, q, support):
-        return self.kin.support_task(q, support)
-
     def step(self, q_measured, dt, support, support_pose, com_ref, com_vel, torso_yaw, other_pose_ref, other_vel,
              torso_rotation=None, support_weight=1.0):
         """One cycle. support_pose: 4x4 world pose of the support sole; com_ref/com_vel: world

@@ -40,7 +40,6 @@ class WalkingModule(MotionModule):
         self._start_requested = False
         self._stop_requested = False
         self._done_at = None
-        self.landed = []          # (step index, planned Footstep) in order, as steps end
         self.log = []             # per cycle: t, zmp ref, com ref, phase (for the summary and topics)
 
     def initialize(self, control_cycle_ms, robot):
@@ -107,7 +106,6 @@ class WalkingModule(MotionModule):
         self.cycle = 0
         self.unsolved = 0
         self._sample_plan()
-        self.landed = []
         self.touchdown = None
         self._done_at = None
         self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s' % (len(self.plan.steps), self.plan.duration))
@@ -206,7 +204,6 @@ class WalkingModule(MotionModule):
         if self.touchdown is None or self.touchdown[0] is not phase:
             if previous is not None:
                 landed = previous.swing_to
-                self.landed.append((previous.step_index, landed))
                 if self.p.get('footstep_feedback', 'planned') == 'measured':
                     # where the encoders (which see the servos' deflection) say the foot landed
                     measured = self.kin.support_task(q, root.side)
