@@ -25,7 +25,9 @@ walking:
   horizon: 100               # MPC samples of one control cycle (0.8 s)
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
-  mpc_state: prediction      # prediction (the MPC's own) or measured (kinematics + IMU)
+  mpc_state: prediction      # prediction (the MPC's own) or measured (kinematics + IMU; see README)
+  measured_gain: 1.0         # with measured: the share of the measurement blended into the prediction
+  measured_velocity_filter: 0.3  # with measured: low-pass factor of the CoM velocity difference
   t_ss: 0.40                 # s single support
   t_ds: 0.24                 # s double support
   t_initial_ds: 0.64         # s before the first step
@@ -37,6 +39,8 @@ walking:
   first_support: right       # the left foot swings first
   swing_height: 0.032        # m
   swing_lead: 0.0            # s: the swing's horizontal motion ends this much before touch-down
+  mpc_max_iter: 200          # proxsuite iterations (outer) per solve: a bound for the 8 ms cycle
+  mpc_max_iter_inner: 50
   footstep_feedback: planned   # the feet's poses: the plan's, or 'measured' (each landing from the encoders)
   arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
   settle_time: 0.5           # s of standing after the last step before the walk reports done

@@ -36,7 +36,7 @@ class LipModel:
 class AxisMpc:
     """The QP of one axis. ``solve(state, last_zmp, z_ref, z_min, z_max, tail)`` returns Z."""
 
-    def __init__(self, lip, horizon, beta, solver_eps=1e-9, max_iter=1000):
+    def __init__(self, lip, horizon, beta, solver_eps=1e-9, max_iter=200, max_iter_inner=50):
         self.lip = lip
         self.n = int(horizon)
         n = self.n
@@ -55,7 +55,7 @@ class AxisMpc:
         # a real-time bound: an infeasible problem (a state the box cannot capture) must not
         # run for seconds; its best iterate is used and the status says so
         self.qp.settings.max_iter = int(max_iter)
-        self.qp.settings.max_iter_in = int(max_iter)
+        self.qp.settings.max_iter_in = int(max_iter_inner)
         self.qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         self._initialised = False
         self.last_solution = None

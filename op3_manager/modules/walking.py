@@ -52,7 +52,8 @@ class WalkingModule(MotionModule):
         p = self.p
         self.lip = LipModel(float(p['lip_height']), float(p['gravity']), self.control_cycle)
         self.horizon = int(p['horizon'])
-        self.mpc = [AxisMpc(self.lip, self.horizon, float(p['beta'])) for _ in range(2)]
+        self.mpc = [AxisMpc(self.lip, self.horizon, float(p['beta']), max_iter=int(p.get('mpc_max_iter', 200)),
+                            max_iter_inner=int(p.get('mpc_max_iter_inner', 50))) for _ in range(2)]
         self.box = np.asarray(p['zmp_box'], dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
 
@@ -105,6 +106,8 @@ class WalkingModule(MotionModule):
         self.t = 0.0
         self.cycle = 0
         self.unsolved = 0
+        self._measured_previous = None
+        self._measured_velocity = None
         self._sample_plan()
         self.touchdown = None
         self._done_at = None
@@ -169,6 +172,8 @@ class WalkingModule(MotionModule):
         q = self._q(dxls)
         self.cycle += 1
         self.t = self.cycle * self.control_cycle
+        if self.p.get('mpc_state', 'prediction') == 'measured':
+            self._measured_state(q, sensors)
         zmp, zmp_ref = self._mpc()
         com_ref = np.array([self.state[0][0], self.state[1][0], self.com_height])
         com_vel = np.array([self.state[0][1], self.state[1][1], 0.0])
@@ -187,6 +192,40 @@ class WalkingModule(MotionModule):
         if len(self.log) > 20000:
             del self.log[:10000]
         self._finish_if_done()
+
+    def _measured_state(self, q, sensors):
+        """The MPC's state from the measured CoM: the leg chain from the root sole (measured
+        joints), tilted by what the IMU sees beyond what the chain explains (a sole rolling on
+        its edge), placed in the walk frame by the root foot's pose; the velocity a low-passed
+        difference. ``measured_gain`` in [0, 1] blends it into the MPC's own prediction (1: the
+        measurement replaces it)."""
+        phase = self.plan.phase_at(self.t)
+        root = phase.support if phase.kind == 'ss' else None
+        if root is None:
+            index = self.plan.phases.index(phase)
+            previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
+            root = previous.support if previous is not None else (
+                phase.support if phase.support.side in ('left', 'right') else phase.next_support)
+        task = self.kin.support_task(q, root.side)
+        com_in_sole = task.com
+        if 'imu_qw' in sensors:
+            imu = _quat_to_matrix([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
+            up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
+            up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
+            tilt = _rotation_between(up_chain, up_measured)
+            com_in_sole = task.torso_rotation @ tilt.T @ task.torso_rotation.T @ com_in_sole
+        com = (self.feet[root.side] @ np.append(com_in_sole, 1.0))[:3]
+        alpha = float(self.p.get('measured_velocity_filter', 0.3))
+        gain = float(self.p.get('measured_gain', 1.0))
+        if self._measured_velocity is None:
+            self._measured_velocity = np.zeros(2)
+        for axis in range(2):
+            if self._measured_previous is not None:
+                velocity = (com[axis] - self._measured_previous[axis]) / self.control_cycle
+                self._measured_velocity[axis] = (1.0 - alpha) * self._measured_velocity[axis] + alpha * velocity
+            measured = np.array([com[axis], self._measured_velocity[axis]])
+            self.state[axis] = self.state[axis] + gain * (measured - self.state[axis])
+        self._measured_previous = com[:2].copy()
 
     def _feet_targets(self, phase, q):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
@@ -247,3 +286,20 @@ def _flat(pose):
     """A sole pose put flat on the ground: its yaw and x, y only."""
     yaw = math.atan2(pose[1, 0], pose[0, 0])
     return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw)
+
+
+def _quat_to_matrix(q):
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def _rotation_between(a, b):
+    """The smallest rotation taking unit vector a to unit vector b."""
+    v = np.cross(a, b)
+    c = float(np.dot(a, b))
+    if np.linalg.norm(v) < 1e-12:
+        return np.eye(3)
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + k + k @ k / (1.0 + c)
