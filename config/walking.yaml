@@ -50,3 +50,13 @@ sequencer:
   t_stand: 8.0               # stand until then
   t_walk: 16.6               # walk until then
   t_sit: 21.0                # sit until then
+planner:
+  # footstep limits of goal-directed walking (a step is relative to the support foot)
+  forward: 0.06              # m
+  backward: 0.04             # m
+  sideways: 0.03             # m beyond the nominal spacing
+  turn: 0.35                 # rad per step (20 deg)
+  foot_spacing: 0.095        # m between the sole centres, feet side by side
+  min_spacing: 0.085         # m, never closer (sideways, in the support foot's frame)
+  max_distance: 3.0          # m, the farthest goal accepted
+  no_go_margin: 0.005        # m: a move smaller than this is not stepped
