@@ -173,11 +173,11 @@ class Controller:
     def send_command(self, target, command):
         """A command from outside (a topic) to a module; (ok, reason)."""
         if target not in self.modules:
-            return self._refuse('unknown module %r' % target)
+            return self.refuse('unknown module %r' % target)
         try:
             text = self.modules[target].handle_command(command)
         except ValueError as exc:
-            return self._refuse('%s: %s' % (target, exc))
+            return self.refuse('%s: %s' % (target, exc))
         if text:
             self.report(STATUS_INFO, target, text)
         return True, 'ok'
@@ -250,18 +250,18 @@ class Controller:
         """Give each joint to a module (or 'none'), with the ROBOTIS stop/wait handshake."""
         joint_names, module_names = list(joint_names), list(module_names)
         if len(joint_names) != len(module_names):
-            return self._refuse('set_joint_ctrl_modules: %d joint names but %d module names'
+            return self.refuse('set_joint_ctrl_modules: %d joint names but %d module names'
                                 % (len(joint_names), len(module_names)))
         if not joint_names:
-            return self._refuse('set_joint_ctrl_modules: no joints given')
+            return self.refuse('set_joint_ctrl_modules: no joints given')
         new_owner = dict(self._pending[0] if self._pending else self.owner)
         for joint, module in zip(joint_names, module_names):
             if joint not in self.dxls:
-                return self._refuse('unknown joint %r' % joint)
+                return self.refuse('unknown joint %r' % joint)
             if module != NONE and module not in self.modules:
-                return self._refuse('unknown module %r' % module)
+                return self.refuse('unknown module %r' % module)
             if module != NONE and joint not in self.modules[module].result:
-                return self._refuse('module %s cannot drive %s' % (module, joint))
+                return self.refuse('module %s cannot drive %s' % (module, joint))
             new_owner[joint] = module
         self._request(new_owner)
         return True, 'ok'
@@ -273,7 +273,7 @@ class Controller:
             self._request({j: NONE for j in self.joint_names})
             return True, 'ok'
         if module_name not in self.modules:
-            return self._refuse('unknown module %r' % module_name)
+            return self.refuse('unknown module %r' % module_name)
         new_owner = dict(self._pending[0] if self._pending else self.owner)
         for joint in self.modules[module_name].result:
             new_owner[joint] = module_name
@@ -328,7 +328,7 @@ class Controller:
     # ----------------------------------------------------------------- other commands
     def set_control_mode(self, mode):
         if mode not in (DIRECT_MODE, MOTION_MODE):
-            return self._refuse('unknown control mode %r (%s or %s)' % (mode, DIRECT_MODE, MOTION_MODE))
+            return self.refuse('unknown control mode %r (%s or %s)' % (mode, DIRECT_MODE, MOTION_MODE))
         if mode == self.mode:
             return True, 'ok'
         if mode == DIRECT_MODE:
@@ -342,15 +342,15 @@ class Controller:
         """Goals (rad) for joints in direct mode, or for joints owned by 'none'."""
         names, positions = list(names), list(positions)
         if len(names) != len(positions):
-            return self._refuse('set_joint_states: %d names but %d positions' % (len(names), len(positions)))
+            return self.refuse('set_joint_states: %d names but %d positions' % (len(names), len(positions)))
         accepted = {}
         for name, value in zip(names, positions):
             if name not in self.dxls:
-                return self._refuse('set_joint_states: unknown joint %r' % name)
+                return self.refuse('set_joint_states: unknown joint %r' % name)
             if not is_finite_number(value):
-                return self._refuse('set_joint_states: position of %s is %r' % (name, value))
+                return self.refuse('set_joint_states: position of %s is %r' % (name, value))
             if self.mode != DIRECT_MODE and self.owner[name] != NONE:
-                return self._refuse('set_joint_states: %s is owned by %s (not in direct mode)' % (name, self.owner[name]))
+                return self.refuse('set_joint_states: %s is owned by %s (not in direct mode)' % (name, self.owner[name]))
             info = self.model.by_name[name]
             if info.clamp(value) != value:
                 self.report(STATUS_WARN, 'controller', 'set_joint_states: %s %.4f rad beyond [%.4f, %.4f]: clamped'
@@ -362,21 +362,21 @@ class Controller:
     def sync_write_item(self, item, joint_names, values):
         """A raw sync write of one control-table item (SyncWriteItem)."""
         if len(joint_names) != len(values):
-            return self._refuse('sync_write_item: %d joints but %d values' % (len(joint_names), len(values)))
+            return self.refuse('sync_write_item: %d joints but %d values' % (len(joint_names), len(values)))
         return self._raw_write(item, dict(zip(joint_names, values)))
 
     def write_control_table(self, joint, start_item, data_length, data):
         data = bytes(data)
         if joint not in self.dxls:
-            return self._refuse('write_control_table: unknown joint %r' % joint)
+            return self.refuse('write_control_table: unknown joint %r' % joint)
         if data_length != len(data):
-            return self._refuse('write_control_table: data_length %d but %d bytes' % (data_length, len(data)))
+            return self.refuse('write_control_table: data_length %d but %d bytes' % (data_length, len(data)))
         table = self.bus.tables[joint]
         try:
             item = table.layout.item(start_item)
             _check_byte_write(table, item, data)
         except ControlTableError as exc:
-            return self._refuse('write_control_table: %s' % exc)
+            return self.refuse('write_control_table: %s' % exc)
         self.bus.write_bytes(joint, start_item, data)
         return True, 'ok'
 
@@ -385,14 +385,14 @@ class Controller:
         try:
             spec = layout.item(item)
         except ControlTableError as exc:
-            return self._refuse('sync_write_item: %s' % exc)
+            return self.refuse('sync_write_item: %s' % exc)
         for joint, value in per_joint.items():
             if joint not in self.dxls:
-                return self._refuse('sync_write_item: unknown joint %r' % joint)
+                return self.refuse('sync_write_item: unknown joint %r' % joint)
             if not spec.writable:
-                return self._refuse('sync_write_item: %s is read-only' % item)
+                return self.refuse('sync_write_item: %s is read-only' % item)
             if not spec.minimum <= int(value) <= spec.maximum:
-                return self._refuse('sync_write_item: %s = %d for %s is outside [%d, %d]'
+                return self.refuse('sync_write_item: %s = %d for %s is outside [%d, %d]'
                                     % (item, value, joint, spec.minimum, spec.maximum))
         self.bus.sync_write(item, {j: int(v) for j, v in per_joint.items()})
         return True, 'ok'
@@ -413,7 +413,7 @@ class Controller:
                     raise ValueError('offset of %s is %r' % (joint, value))
                 parsed[joint] = float(value)
         except (OSError, ValueError, yaml.YAMLError) as exc:
-            return self._refuse('load_offset %s: %s' % (path, exc))
+            return self.refuse('load_offset %s: %s' % (path, exc))
         self.offsets = {n: parsed.get(n, 0.0) for n in self.joint_names}
         self.report(STATUS_INFO, 'controller', 'offsets loaded from %s (%d joints)' % (path, len(parsed)))
         return True, 'ok'
@@ -423,7 +423,8 @@ class Controller:
         self.report(STATUS_INFO, 'controller', 'offsets %s' % ('enabled' if enable else 'disabled'))
         return True, 'ok'
 
-    def _refuse(self, reason):
+    def refuse(self, reason):
+        """Report a refused request as STATUS_ERROR; (False, reason)."""
         self.report(STATUS_ERROR, 'controller', reason)
         return False, reason
 

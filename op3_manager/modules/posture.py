@@ -14,7 +14,7 @@ from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModu
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.trajectory import cubic_blend
-from op3_manager.robot.kinematics import Kinematics
+from op3_manager.robot.kinematics import Kinematics, rotation_error, skew
 
 
 class CoMHeightMotion(MotionModule):
@@ -151,11 +151,10 @@ class SitModule(CoMHeightMotion):
 
 def _slerp_rotation(r0, r1, s):
     """Rotation s of the way from r0 to r1 (geodesic)."""
-    from op3_manager.robot.kinematics import rotation_error
     w = rotation_error(r1, r0) * s
     angle = np.linalg.norm(w)
     if angle < 1e-12:
         return r0.copy()
     k = w / angle
-    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    kx = skew(k)
     return (np.eye(3) + np.sin(angle) * kx + (1 - np.cos(angle)) * kx @ kx) @ r0

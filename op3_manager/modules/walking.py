@@ -23,7 +23,7 @@ from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zm
 from op3_manager.modules.kinematic_control import KinematicController, pose_matrix
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.swing import swing_pose
-from op3_manager.robot.kinematics import Kinematics
+from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew
 
 
 class WalkingModule(MotionModule):
@@ -199,17 +199,11 @@ class WalkingModule(MotionModule):
         its edge), placed in the walk frame by the root foot's pose; the velocity a low-passed
         difference. ``measured_gain`` in [0, 1] blends it into the MPC's own prediction (1: the
         measurement replaces it)."""
-        phase = self.plan.phase_at(self.t)
-        root = phase.support if phase.kind == 'ss' else None
-        if root is None:
-            index = self.plan.phases.index(phase)
-            previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
-            root = previous.support if previous is not None else (
-                phase.support if phase.support.side in ('left', 'right') else phase.next_support)
+        root, _ = self._root(self.plan.phase_at(self.t))
         task = self.kin.support_task(q, root.side)
         com_in_sole = task.com
         if 'imu_qw' in sensors:
-            imu = _quat_to_matrix([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
+            imu = matrix_from_quaternion([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
             up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
             up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
             tilt = _rotation_between(up_chain, up_measured)
@@ -227,6 +221,18 @@ class WalkingModule(MotionModule):
             self.state[axis] = self.state[axis] + gain * (measured - self.state[axis])
         self._measured_previous = com[:2].copy()
 
+    def _root(self, phase):
+        """(the root foot of the kinematic controller, the single support just ended or None).
+        In single support the support foot; in double support the foot that carried the last
+        single support (before the first step, the first support foot), the other having landed."""
+        if phase.kind == 'ss':
+            return phase.support, None
+        index = self.plan.phases.index(phase)
+        previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
+        if previous is not None:
+            return previous.support, previous
+        return (phase.support if phase.support.side in ('left', 'right') else phase.next_support), None
+
     def _feet_targets(self, phase, q):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
         if phase.kind == 'ss':
@@ -234,12 +240,7 @@ class WalkingModule(MotionModule):
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, float(self.p['swing_height']),
                                   self.t - phase.start, phase.duration, float(self.p.get('swing_lead', 0.0)))
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
-        index = self.plan.phases.index(phase)
-        previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
-        # the root in double support: the foot that carried the last single support (or, before
-        # the first step, the first support foot); the other foot has landed and is held
-        root = previous.support if previous is not None else (
-            phase.support if phase.support.side in ('left', 'right') else phase.next_support)
+        root, previous = self._root(phase)
         if self.touchdown is None or self.touchdown[0] is not phase:
             if previous is not None:
                 landed = previous.swing_to
@@ -288,18 +289,11 @@ def _flat(pose):
     return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw)
 
 
-def _quat_to_matrix(q):
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
 def _rotation_between(a, b):
     """The smallest rotation taking unit vector a to unit vector b."""
     v = np.cross(a, b)
     c = float(np.dot(a, b))
     if np.linalg.norm(v) < 1e-12:
         return np.eye(3)
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    k = skew(v)
     return np.eye(3) + k + k @ k / (1.0 + c)

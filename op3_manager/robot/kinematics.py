@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 
-def _skew(v):
+def skew(v):
+    """The cross-product matrix of a 3-vector: skew(a) @ b = a x b."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
@@ -115,7 +116,7 @@ class Kinematics:
                 if joint.name in model.joint_index:
                     self.q_index[k] = model.joint_index[joint.name]
         self.revolute = np.nonzero(self.q_index >= 0)[0]
-        self._k1 = np.array([_skew(a) for a in self.axis])
+        self._k1 = np.array([skew(a) for a in self.axis])
         self._k2 = self._k1 @ self._k1
         self.levels = [np.nonzero(np.array(depth) == d)[0] for d in range(1, max(depth) + 1)]
         self.mass = np.zeros(n)
@@ -249,3 +250,11 @@ def quaternion_from_matrix(r):
     y = math.copysign(math.sqrt(max(0.0, 1.0 - r[0, 0] + r[1, 1] - r[2, 2])) / 2.0, r[0, 2] - r[2, 0])
     z = math.copysign(math.sqrt(max(0.0, 1.0 - r[0, 0] - r[1, 1] + r[2, 2])) / 2.0, r[1, 0] - r[0, 1])
     return [x, y, z, w]
+
+
+def matrix_from_quaternion(q):
+    """The rotation matrix of an (x, y, z, w) unit quaternion."""
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])

@@ -24,7 +24,7 @@ from sensor_msgs.msg import JointState
 
 from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.framework.manager import Manager
-from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO
+from op3_manager.framework.module import STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
 from op3_manager.robot.kinematics import quaternion_from_matrix
@@ -152,7 +152,7 @@ class ManagerNode:
 
     def _on_set_joint_states(self, msg):
         if len(msg.position) != len(msg.name):
-            self.command(lambda: self.controller._refuse('set_joint_states: %d names but %d positions'
+            self.command(lambda: self.controller.refuse('set_joint_states: %d names but %d positions'
                                                          % (len(msg.name), len(msg.position))))
             return
         self.command(lambda: self.controller.set_direct_goals(list(msg.name), list(msg.position)))
@@ -162,39 +162,31 @@ class ManagerNode:
         owner = dict(self.controller.owner)
         unknown = [n for n in names if n not in owner]
         if unknown:
-            self.command(lambda: self.controller._refuse('get_present_joint_ctrl_modules: unknown joints %s' % unknown))
+            self.command(lambda: self.controller.refuse('get_present_joint_ctrl_modules: unknown joints %s' % unknown))
         known = [n for n in names if n in owner]
         return GetJointModuleResponse(known, [owner[n] for n in known])
 
     def _base_pose(self, pose):
-        base = next((m for m in self.controller.modules.values() if m.name == 'base_module'), None)
-        if base is None:
-            return self.controller._refuse('ini_pose: no base_module is configured')
-        try:
-            text = base.handle_command(pose)
-        except ValueError as exc:
-            return self.controller._refuse('base_module: %s' % exc)
-        self.controller.enable_module(base.name)
-        self.controller.report(STATUS_INFO, base.name, text)
-        return True, 'ok'
+        """/robotis/base/ini_pose: the base module takes all joints and moves to the pose."""
+        return self._command_and_enable('base_module', pose)
 
     def _walking_command(self, command):
         """/robotis/walking/command: start (gives the walking module the joints first) or stop."""
-        name = 'walking_module'
-        if name not in self.controller.modules:
-            return self.controller._refuse('walking command: no walking_module is configured')
         if command == 'start':
-            ok, reason = self.controller.send_command(name, command)
-            if ok:
-                self.controller.enable_module(name)
-            return ok, reason
-        return self.controller.send_command(name, command)
+            return self._command_and_enable('walking_module', command)
+        if 'walking_module' not in self.controller.modules:
+            return self.controller.refuse('walking command: no walking_module is configured')
+        return self.controller.send_command('walking_module', command)
 
     def _posture_command(self, command):
         """/robotis/posture/command: stand or sit, by the stand_module or the sit_module."""
         target = {'stand': 'stand_module', 'sit': 'sit_module'}.get(command)
-        if target is None or target not in self.controller.modules:
-            return self.controller._refuse('posture command %r: stand or sit (with their modules configured)' % command)
+        if target is None:
+            return self.controller.refuse('posture command %r: stand or sit' % command)
+        return self._command_and_enable(target, command)
+
+    def _command_and_enable(self, target, command):
+        """Pass the command to a module and, if it takes it, give the module its joints."""
         ok, reason = self.controller.send_command(target, command)
         if ok:
             self.controller.enable_module(target)

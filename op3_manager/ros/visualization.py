@@ -2,7 +2,6 @@
 and landed footsteps, the swing foot's path. Frames: ``odom`` for what the walking module
 plans (the walk frame), ``world`` for PyBullet's ground truth."""
 import numpy as np
-import rospy
 from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray

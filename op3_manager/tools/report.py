@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 import rosbag  # noqa: E402
 
 from op3_manager import config as cfg  # noqa: E402
-from op3_manager.robot.kinematics import inverse_transform  # noqa: E402
+from op3_manager.robot.kinematics import inverse_transform, matrix_from_quaternion  # noqa: E402
 
 TOPICS = ['/op3/walking/zmp_reference', '/op3/walking/zmp_command', '/op3/walking/com_reference',
           '/op3/ground_truth/zmp', '/op3/ground_truth/com', '/op3/walking/footsteps', '/op3/ground_truth/landings',
@@ -30,10 +30,7 @@ TOPICS = ['/op3/walking/zmp_reference', '/op3/walking/zmp_command', '/op3/walkin
 
 
 def _quat_matrix(q):
-    x, y, z, w = q.x, q.y, q.z, q.w
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return matrix_from_quaternion((q.x, q.y, q.z, q.w))
 
 
 def _pose(p):
@@ -96,7 +93,7 @@ def make_report(bag_path, out_dir):
     t_com_ref, com_ref = run['com_ref']
     t_com, com_meas = run['com']
     com_meas = to_odom(com_meas, w2o)
-    walking = (t_meas >= t_ref[0]) & (t_meas <= t_ref[-1]) if len(t_ref) else np.zeros(len(t_meas), bool)
+    walking = _within(t_meas, t_ref)
     files = {}
 
     fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
@@ -107,25 +104,15 @@ def make_report(bag_path, out_dir):
             ax.plot(t_ref, zmp_ref[:, axis], 'k--', lw=1, label='box centre (reference)')
             ax.plot(t_cmd, zmp_cmd[:, axis], color='tab:orange', lw=1.2, label='MPC ZMP')
         ax.plot(t_meas[walking], zmp_meas[walking, axis], color='tab:red', lw=0.8, label='measured (contact forces)')
-        ax.set_ylabel('ZMP %s (m, odom)' % 'xy'[axis])
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc='upper left', fontsize=8)
-    axes[1].set_xlabel('time (s)')
-    fig.suptitle('ZMP: reference, MPC and measured')
-    files['zmp'] = _save(fig, out_dir, 'zmp.png')
+    files['zmp'] = _finish_xy(fig, axes, 'ZMP', 'ZMP: reference, MPC and measured', out_dir, 'zmp.png')
 
     fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
-    in_walk = (t_com >= t_com_ref[0]) & (t_com <= t_com_ref[-1]) if len(t_com_ref) else np.zeros(len(t_com), bool)
+    in_walk = _within(t_com, t_com_ref)
     for axis, ax in enumerate(axes):
         if len(t_com_ref):
             ax.plot(t_com_ref, com_ref[:, axis], 'k--', lw=1.2, label='CoM reference (LIP)')
         ax.plot(t_com[in_walk], com_meas[in_walk, axis], color='tab:blue', lw=1, label='CoM measured (PyBullet)')
-        ax.set_ylabel('CoM %s (m, odom)' % 'xy'[axis])
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc='upper left', fontsize=8)
-    axes[1].set_xlabel('time (s)')
-    fig.suptitle('CoM: reference against measured')
-    files['com'] = _save(fig, out_dir, 'com.png')
+    files['com'] = _finish_xy(fig, axes, 'CoM', 'CoM: reference against measured', out_dir, 'com.png')
 
     fig, ax = plt.subplots(figsize=(10, 5))
     for i, pose in enumerate(run['footsteps']):
@@ -177,6 +164,24 @@ def make_report(bag_path, out_dir):
     with open(os.path.join(out_dir, 'report.json'), 'w') as f:
         json.dump(figures, f, indent=2)
     return figures
+
+
+def _within(t, t_ref):
+    """Which samples of times t lie inside the span of t_ref (none when t_ref is empty)."""
+    if not len(t_ref):
+        return np.zeros(len(t), bool)
+    return (t >= t_ref[0]) & (t <= t_ref[-1])
+
+
+def _finish_xy(fig, axes, quantity, title, out_dir, name):
+    """Labels, grid, legend and title of an x-over-y pair of time plots; saves it."""
+    for axis, ax in enumerate(axes):
+        ax.set_ylabel('%s %s (m, odom)' % (quantity, 'xy'[axis]))
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc='upper left', fontsize=8)
+    axes[1].set_xlabel('time (s)')
+    fig.suptitle(title)
+    return _save(fig, out_dir, name)
 
 
 def _box_excursion(t_ref, zmp_ref, t, zmp, box):

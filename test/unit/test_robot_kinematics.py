@@ -1,5 +1,4 @@
 """The robot layer against PyBullet and against finite differences (no ROS master)."""
-import os
 import shutil
 import subprocess
 
