@@ -25,6 +25,10 @@ add_service_files(FILES
   LoadOffset.srv
 )
 
+add_action_files(FILES
+  WalkTo.action
+)
+
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs actionlib_msgs)

@@ -44,6 +44,7 @@ hardware:
     physics_dt: 0.001           # s, 1 kHz; the servo loops run at this rate
     gravity: 9.81
     ground_friction: 1.0        # sole-ground lateral friction coefficient
+    spinning_friction: 0.0      # m: torsional friction of a contact (torque = this x normal force)
     self_collision: true
     solver_iterations: 50
     spawn_clearance: 0.0        # m between the soles and the ground at spawn (0: resting)

@@ -26,6 +26,9 @@ manager:
     - name: walking_module
       module: op3_manager.modules.walking:WalkingModule
       params: {config: walking.yaml}
+    - name: navigator
+      module: op3_manager.modules.navigator:NavigatorModule
+      params: {config: walking.yaml}
 ros:
   diagnostics_period: 1.0    # s (of the manager's clock) between /diagnostics messages
   command_timeout: 2.0       # s a service call waits for the loop to run its request
@@ -35,6 +38,12 @@ ros:
   odom_frame_id: odom
   ground_truth_every: 2      # cycles between ground-truth, walking-reference and tf messages (62.5 Hz)
   markers_every: 5           # ground-truth publications between MarkerArray messages (12.5 Hz)
+  navigation:
+    action: /op3/walk_to       # op3_manager/WalkTo
+    goal_topic: /move_base_simple/goal   # rviz's 2D Nav Goal: the same behaviour, no feedback
+    odom_topic: /odom          # nav_msgs/Odometry, the walking module's estimate (tf odom -> body_link)
+    feedback_period: 0.1       # s (manager time) between the action's feedback messages
+    goal_timeout: 300.0        # s (manager time): a goal still running then is cancelled
   publish_synchronously: true  # per-cycle topics without rospy's sender threads (see manager_node.py)
   topics:
     enable_ctrl_module: /robotis/enable_ctrl_module

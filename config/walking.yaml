@@ -41,7 +41,7 @@ walking:
   swing_lead: 0.0            # s: the swing's horizontal motion ends this much before touch-down
   mpc_max_iter: 200          # proxsuite iterations (outer) per solve: a bound for the 8 ms cycle
   mpc_max_iter_inner: 50
-  footstep_feedback: planned   # the feet's poses: the plan's, or 'measured' (each landing from the encoders)
+  footstep_feedback: planned   # the controller's feet: the plan's, or 'measured' (odometry's landings; see README)
   arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
   settle_time: 0.5           # s of standing after the last step before the walk reports done
 sequencer:
@@ -55,8 +55,13 @@ planner:
   forward: 0.06              # m
   backward: 0.04             # m
   sideways: 0.03             # m beyond the nominal spacing
-  turn: 0.35                 # rad per step (20 deg)
+  turn: 0.175               # rad per step (10 deg)
   foot_spacing: 0.095        # m between the sole centres, feet side by side
   min_spacing: 0.085         # m, never closer (sideways, in the support foot's frame)
   max_distance: 3.0          # m, the farthest goal accepted
   no_go_margin: 0.005        # m: a move smaller than this is not stepped
+navigation:
+  # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
+  position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)
+  yaw_tolerance_deg: 2.5
+  max_corrections: 2         # short correcting walks when the stance is beyond the tolerances

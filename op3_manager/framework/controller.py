@@ -62,6 +62,7 @@ class Controller:
         self._read_once = False
         for module in self.modules.values():
             module.peers = self.modules  # other modules, to ask whether they are running (read only)
+            module.owner_of = self._owner_of  # who drives a joint now (read only)
             module.initialize(self.control_cycle * 1000.0, model)
             if module.control_mode not in CONTROL_MODES:
                 raise ValueError('module %s has control mode %r (one of %s)' % (module.name, module.control_mode, CONTROL_MODES))
@@ -160,15 +161,23 @@ class Controller:
         if kind == 'enable':
             self.enable_module(target)
             return
+        requester = self.modules.get(origin)
         if target not in self.modules:
-            self.report(STATUS_ERROR, origin, 'command %r for unknown module %r' % (command, target))
+            text = 'command %r for unknown module %r' % (command, target)
+            self.report(STATUS_ERROR, origin, text)
+            requester.command_result(target, command, False, text)
             return
         try:
             text = self.modules[target].handle_command(command)
             if text:
                 self.report(STATUS_INFO, target, text)
+            requester.command_result(target, command, True, text or 'ok')
         except ValueError as exc:
             self.report(STATUS_ERROR, target, 'command %r refused: %s' % (command, exc))
+            requester.command_result(target, command, False, str(exc))
+
+    def _owner_of(self, joint):
+        return self.owner.get(joint, NONE)
 
     def send_command(self, target, command):
         """A command from outside (a topic) to a module; (ok, reason)."""

@@ -104,6 +104,10 @@ class MotionModule:
         """Ask the controller to pass a command to another module after this cycle."""
         self._requests.append(('command', module_name, command))
 
+    def command_result(self, target, command, ok, text):
+        """What became of a ``send_command`` request (called after this cycle's modules):
+        ok, and the target's answer or the reason it refused."""
+
     def drain_requests(self):
         out, self._requests = self._requests, []
         return out

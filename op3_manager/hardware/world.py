@@ -40,7 +40,8 @@ class PyBulletWorld(JointBackend):
         plane_shape = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=c)
         self.plane = pybullet.createMultiBody(0, plane_shape, physicsClientId=c)
         friction = float(world_cfg['ground_friction'])
-        pybullet.changeDynamics(self.plane, -1, lateralFriction=friction, physicsClientId=c)
+        spinning = float(world_cfg.get('spinning_friction', 0.0))
+        pybullet.changeDynamics(self.plane, -1, lateralFriction=friction, spinningFriction=spinning, physicsClientId=c)
         flags = pybullet.URDF_USE_INERTIA_FROM_FILE
         if world_cfg.get('self_collision', True):
             flags |= pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
@@ -58,7 +59,8 @@ class PyBulletWorld(JointBackend):
         self.sole_links = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.imu_link = self.link_index[model.config['imu_link']]
         for side in self.foot_links.values():
-            pybullet.changeDynamics(self.body, side, lateralFriction=friction, physicsClientId=c)
+            pybullet.changeDynamics(self.body, side, lateralFriction=friction, spinningFriction=spinning,
+                                    physicsClientId=c)
         self._add_armature(float(servo_cfg['armature']))
         # PyBullet's default joint motors off: the servos' torques are all that drives the joints
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,

@@ -122,13 +122,33 @@ class GaitPlan:
         if phase.kind == 'ss':
             return phase.support.yaw
         s = (t - phase.start) / phase.duration
-        return _blend_angle(phase.support.yaw, phase.next_support.yaw, s)
+        return blend_angle(phase.support.yaw, phase.next_support.yaw, s)
 
 
 def sampled_zmp_reference(plan, delta, extra_samples):
     """The ZMP box centres at t = k delta for k = 0 .. duration / delta + extra_samples, (K, 2)."""
     count = int(math.ceil(plan.duration / delta)) + int(extra_samples) + 1
     return np.array([plan.zmp_reference(k * delta) for k in range(count)])
+
+
+def inscribed_box(half_sizes, yaw):
+    """Half sizes (x, y) of the largest world-axis-aligned box, scaled from ``half_sizes``,
+    that fits inside a box of ``half_sizes`` (its own axes) turned by ``yaw`` (rad) about the
+    same centre: the conservative, axis-aligned form of a rotated support polygon. A corner
+    (s a, s b) of the aligned box lies inside the turned one when, in the turned box's axes,
+    s (a |c| + b |s|) <= a and s (a |s| + b |c|) <= b."""
+    a, b = float(half_sizes[0]), float(half_sizes[1])
+    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
+    scale = min(1.0, a / (a * c + b * s), b / (a * s + b * c))
+    return np.array([scale * a, scale * b])
+
+
+def sampled_zmp_boxes(plan, delta, extra_samples, half_sizes):
+    """The ZMP box half sizes (K, 2) on the same grid as ``sampled_zmp_reference``: each
+    sample's box turned with the support foot (blended in double support), made axis-aligned
+    by ``inscribed_box``."""
+    count = int(math.ceil(plan.duration / delta)) + int(extra_samples) + 1
+    return np.array([inscribed_box(half_sizes, plan.zmp_reference_yaw(k * delta)) for k in range(count)])
 
 
 def discounted_tails(samples, decay):
@@ -144,12 +164,22 @@ def discounted_tails(samples, decay):
 
 
 def _middle(a, b):
-    return Footstep('middle', 0.5 * (a.x + b.x), 0.5 * (a.y + b.y), _blend_angle(a.yaw, b.yaw, 0.5))
+    return Footstep('middle', 0.5 * (a.x + b.x), 0.5 * (a.y + b.y), blend_angle(a.yaw, b.yaw, 0.5))
 
 
-def _blend_angle(a, b, s):
+def blend_angle(a, b, s):
     d = (b - a + np.pi) % (2 * np.pi) - np.pi
     return a + s * d
+
+
+def gait_plan(left, right, steps, params):
+    """A GaitPlan of the given landing footsteps with the timing of ``params`` (the walking
+    section); the first support is the foot that does not take the first step."""
+    first_support = params.get('first_support', 'right')
+    if steps:
+        first_support = 'right' if steps[0].side == 'left' else 'left'
+    return GaitPlan(left, right, list(steps), first_support, float(params['t_ss']), float(params['t_ds']),
+                    float(params.get('t_initial_ds', params['t_ds'])), float(params.get('t_final_ds', params['t_ds'])))
 
 
 def straight_plan(left, right, params):

@@ -22,6 +22,15 @@ class PlanningError(ValueError):
 
 
 @dataclass
+class WalkGoal:
+    """Where to walk: the pose (x, y in m, yaw in rad) of the point between the feet, in the
+    walking module's odometry frame (``odom``)."""
+    x: float
+    y: float
+    yaw: float
+
+
+@dataclass
 class StepLimits:
     forward: float        # m per step, ahead of the support foot
     backward: float       # m per step, behind it
@@ -39,6 +48,14 @@ class StepLimits:
 
 def _wrap(a):
     return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def foot_beside(support, side, spacing):
+    """The pose of foot ``side`` standing side by side with ``support`` (a Footstep), the
+    sole centres ``spacing`` (m) apart."""
+    sign = 1.0 if side == 'left' else -1.0
+    return Footstep(side, support.x - sign * spacing * math.sin(support.yaw),
+                    support.y + sign * spacing * math.cos(support.yaw), support.yaw)
 
 
 def _foot_at(center, yaw, side, spacing):

@@ -1,17 +1,22 @@
 """walking_module: IS-MPC gait generation, swing-foot trajectories and kinematic control.
 
-Frames: the walk frame (``odom``) is fixed at the start of each walk: origin between the
-feet, x forward, z up, the ground at z = 0. Footsteps, ZMP and CoM references are expressed
-there; the kinematic controller works in the support sole's frame, using the support foot's
-planned pose. Units: m, rad, s.
+Frames: the odometry frame (``odom``) is fixed when the module first sees the robot: origin
+between the feet, x along the left sole, z up, the ground at z = 0; it persists from walk to
+walk. Footsteps, ZMP and CoM references are expressed there; the kinematic controller works
+in the support sole's frame, using the support foot's odom pose. Units: m, rad, s.
 
 Each cycle: the ZMP box of the horizon from the plan (the support foot's box in single support,
 moving between the feet in double support), one IS-MPC QP per axis (lip_mpc.py), the LIP
 integrated over one sample with the first ZMP -> the CoM reference (position, velocity); the
 swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms swing at the
 gait frequency, opposite to the legs.
-Commands (the ROBOTIS walking interface on /robotis/walking/command): ``start`` (plan the walk
-from the current stance and go), ``stop`` (finish the current step, close the feet, stop).
+Commands (the ROBOTIS walking interface on /robotis/walking/command): ``start`` (the
+configured straight walk from the current stance), ``stop`` (finish the current step, close the
+feet, stop); and a ``WalkGoal`` (planner.py: walk to a pose in odom), refused with the
+planner's reason when it cannot be planned.
+Odometry (``odometry``): the torso's odom pose from the leg chain of the foot on the ground
+(its odom pose the plan's footstep, or the measured landing) and the IMU's orientation, its
+yaw taken relative to the IMU's yaw when odom was fixed.
 """
 import math
 
@@ -19,9 +24,11 @@ import numpy as np
 
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
-from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
-from op3_manager.modules.kinematic_control import KinematicController, pose_matrix
+from op3_manager.modules.footsteps import (Footstep, blend_angle, discounted_tails, gait_plan, sampled_zmp_boxes,
+                                           sampled_zmp_reference, straight_plan)
+from op3_manager.modules.kinematic_control import KinematicController, pose_matrix, yaw_matrix
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
+from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.swing import swing_pose
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew
 
@@ -35,7 +42,13 @@ class WalkingModule(MotionModule):
         self.p = dict(c['walking'])
         self.kc_params = c['kinematic_control']
         self.servo_gains = c.get('servo_gains')
+        self.limits = StepLimits.from_config(c['planner'])
         self.plan = None
+        self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
+        self.odom_feet = None      # side -> 4x4 odom pose of each sole while no walk runs
+        self._imu_yaw_offset = None
+        self._last_q = None
+        self._pending_plan = None
         self.t = 0.0
         self._start_requested = False
         self._stop_requested = False
@@ -59,10 +72,13 @@ class WalkingModule(MotionModule):
 
     # ----------------------------------------------------------------- interface
     def handle_command(self, command):
+        if isinstance(command, WalkGoal):
+            return self._walk_to(command)
         if command == 'start':
-            if self.plan is not None:
+            if self.plan is not None or self._start_requested:
                 raise ValueError('already walking')
             self._start_requested = True
+            self._pending_plan = None
             return 'walking: start'
         if command == 'stop':
             if self.plan is None:
@@ -78,6 +94,109 @@ class WalkingModule(MotionModule):
         if self.plan is not None:
             self._stop_requested = True
 
+    def _walk_to(self, goal):
+        """Plan a walk to ``goal`` (a WalkGoal in odom) from the present stance; raises
+        ValueError with the planner's reason when it cannot."""
+        if self.plan is not None or self._start_requested:
+            raise ValueError('already walking')
+        if self._last_q is None and self.odom_feet is None:
+            raise ValueError('walk_to: the robot has not been seen yet (no odometry)')
+        left, right = self._stance(self._last_q)
+        try:
+            steps = plan_to_goal(left, right, (goal.x, goal.y, goal.yaw), self.limits)
+        except PlanningError as exc:
+            raise ValueError('walk_to (%.3f, %.3f, %.1f deg): %s' % (goal.x, goal.y, math.degrees(goal.yaw), exc))
+        if not steps:
+            raise ValueError('walk_to (%.3f, %.3f, %.1f deg): the feet are already there'
+                             % (goal.x, goal.y, math.degrees(goal.yaw)))
+        self._pending_plan = gait_plan(left, right, steps, self.p)
+        self._start_requested = True
+        return 'walking: to (%.3f, %.3f, %.1f deg) in %d steps' % (goal.x, goal.y, math.degrees(goal.yaw), len(steps))
+
+    # ----------------------------------------------------------------- odometry
+    def _anchor(self, q):
+        """Fix the odom frame: origin between the soles, x along the left sole."""
+        right_in_left = self.kin.support_task(q, 'left').swing_pose
+        yaw = math.atan2(right_in_left[1, 0], right_in_left[0, 0])
+        mid = 0.5 * right_in_left[:2, 3]
+        odom_from_left = pose_matrix([-mid[0], -mid[1], 0.0], 0.0)
+        self.odom_feet = {'left': odom_from_left, 'right': odom_from_left @ _flat(right_in_left)}
+        self._imu_yaw_offset = None
+
+    def _stance(self, q):
+        """The feet (Footsteps, odom) a new walk starts from: the left sole where odometry
+        last had it, the right where the leg chain puts it from the left (flat on the ground)."""
+        if self.odom_feet is None:
+            self._anchor(q)
+        left_pose = self.odom_feet['left']
+        right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose) if q is not None else self.odom_feet['right']
+        return _footstep('left', left_pose), _footstep('right', right_pose)
+
+    def stance(self):
+        """(x, y, yaw) in odom of the point between the soles, as odometry has the feet (the
+        walk's feet while walking)."""
+        feet = self.estimate if self.plan is not None else self.odom_feet
+        if feet is None:
+            if self._last_q is None:
+                return 0.0, 0.0, 0.0
+            self._anchor(self._last_q)
+            feet = self.odom_feet
+        left, right = feet['left'], feet['right']
+        return (0.5 * float(left[0, 3] + right[0, 3]), 0.5 * float(left[1, 3] + right[1, 3]),
+                blend_angle(_yaw(left), _yaw(right), 0.5))
+
+    def progress(self):
+        """(steps done, steps planned) of the walk under way or the last one."""
+        plan = self.plan or getattr(self, 'finished_plan', None)
+        if plan is None:
+            return 0, 0
+        if self.plan is None:
+            return len(plan.steps), len(plan.steps)
+        phase = plan.phase_at(self.t)
+        if phase.step_index < 0:
+            done = 0 if phase is plan.phases[0] else len(plan.steps)
+        else:
+            done = phase.step_index + (1 if phase.kind == 'ds' else 0)
+        return done, len(plan.steps)
+
+    def odometry(self, q, imu_quaternion=None):
+        """The torso's (body_link's) 4x4 pose in odom from the measured joints q (rad, model
+        order) and the IMU's orientation (x, y, z, w of imu_link in its own world frame; None:
+        the leg chain's orientation). Position: the chain from the sole on the ground (the
+        walk's root foot, else the left one) at its odom pose; orientation: the IMU's, turned
+        about z so that its yaw matches the chain's when the odom frame was fixed."""
+        q = np.asarray(q, dtype=float)
+        self._last_q = q
+        if self.odom_feet is None:
+            self._anchor(q)
+        if self.plan is not None:
+            side = self._root(self.plan.phase_at(self.t))[0].side
+            sole = self.estimate[side]
+        else:
+            side, sole = 'left', self.odom_feet['left']
+        frames = self.kin.frames(q)
+        task = self.kin.support_task(q, side, frames)
+        pose = np.eye(4)
+        pose[:3, :3] = task.torso_rotation
+        pose[:3, 3] = task.torso_position
+        pose = sole @ pose
+        rotation = self._imu_torso_rotation(q, imu_quaternion, pose, frames)
+        if rotation is not None:
+            pose[:3, :3] = rotation
+        return pose
+
+    def _imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
+        """The torso's odom orientation from the IMU (None without one): imu_link's orientation
+        turned into body_link's, its yaw made relative by the offset fixed the first time
+        (against the chain's odom pose ``chain_pose`` then)."""
+        if imu_quaternion is None:
+            return None
+        imu_in_body = self.kin.link_pose(q, self.robot.config['imu_link'], frames=frames)[:3, :3]
+        body_in_imu_world = matrix_from_quaternion(imu_quaternion) @ imu_in_body.T
+        if self._imu_yaw_offset is None:
+            self._imu_yaw_offset = _yaw(body_in_imu_world) - _yaw(chain_pose)
+        return yaw_matrix(-self._imu_yaw_offset) @ body_in_imu_world
+
     # ----------------------------------------------------------------- the cycle
     def _q(self, dxls):
         return np.array([dxls[n].present_position for n in self.robot.joint_names])
@@ -87,19 +206,19 @@ class WalkingModule(MotionModule):
         for name, state in self.result.items():
             state.goal_position = dxls[name].goal_position
         self.arm_home = {n: dxls[n].goal_position for n in ('l_sho_pitch', 'r_sho_pitch')}
-        task = self.kin.support_task(q_goal, 'left')
-        right_in_left = task.swing_pose
-        yaw = math.atan2(right_in_left[1, 0], right_in_left[0, 0])
-        mid = 0.5 * right_in_left[:2, 3]
-        # the walk frame: between the feet, along the left foot
-        left = Footstep('left', -mid[0], -mid[1], 0.0)
-        right = Footstep('right', right_in_left[0, 3] - mid[0], right_in_left[1, 3] - mid[1], yaw)
-        self.plan = straight_plan(left, right, self.p)
-        # the feet's world poses the controller works from: the plan's, or with footstep_feedback
+        if self._pending_plan is not None:
+            self.plan, self._pending_plan = self._pending_plan, None
+        else:
+            left, right = self._stance(q_goal)
+            self.plan = straight_plan(left, right, self.p)
+        self.walk_id += 1
+        # the feet's odom poses the controller works from: the plan's, or with footstep_feedback
         # 'measured', each landing as the measured leg chain reports it
-        self.feet = {'left': left.pose(), 'right': right.pose()}
+        self.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
+        # odometry's feet: each landing measured (leg chain and IMU yaw), whatever the controller uses
+        self.estimate = {side: pose.copy() for side, pose in self.feet.items()}
         self.controller.reset(q_goal)
-        com = task.com - np.array([mid[0], mid[1], 0.0])
+        com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
         self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
         self.last_zmp = np.array([com[0], com[1]])
         self.com_height = float(self.p['lip_height'])
@@ -129,8 +248,10 @@ class WalkingModule(MotionModule):
             support = step.side
         if steps:
             swing = 'right' if support == 'left' else 'left'
-            if abs(feet[swing].x - feet[support].x) > 1e-9:
-                steps.append(Footstep(swing, feet[support].x, feet[swing].y, feet[swing].yaw))
+            beside = foot_beside(feet[support], swing, self.limits.foot_spacing)
+            if np.hypot(beside.x - feet[swing].x, beside.y - feet[swing].y) > 1e-6 or \
+                    abs(blend_angle(feet[swing].yaw, beside.yaw, 1.0) - feet[swing].yaw) > 1e-6:
+                steps.append(beside)
         old = self.plan
         self.plan = type(old)(old.left, old.right, steps, old.first_support, old.t_ss, old.t_ds, old.t_initial_ds,
                               old.t_final_ds)
@@ -140,16 +261,18 @@ class WalkingModule(MotionModule):
     def _sample_plan(self):
         """The plan's ZMP references on the MPC's sample grid, and their anticipative tails."""
         self.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1)
+        self.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box)
         self.zmp_tails = discounted_tails(self.zmp_samples, self.decay)
 
     def _mpc(self):
         n = self.horizon
         k = min(self.cycle, len(self.zmp_samples) - n - 1)
         refs = self.zmp_samples[k:k + n]
+        half = self.zmp_half[k:k + n]
         zmp0 = np.zeros(2)
         for axis in range(2):
             z = self.mpc[axis].solve(self.state[axis], self.last_zmp[axis], refs[:, axis],
-                                     refs[:, axis] - self.box[axis], refs[:, axis] + self.box[axis],
+                                     refs[:, axis] - half[:, axis], refs[:, axis] + half[:, axis],
                                      self.zmp_tails[k + n, axis])
             zmp0[axis] = z[0]
             self.state[axis] = self.lip.step(self.state[axis], z[0])
@@ -170,6 +293,8 @@ class WalkingModule(MotionModule):
         if self._stop_requested:
             self._apply_stop()
         q = self._q(dxls)
+        self._last_q = q
+        self._sensors = sensors
         self.cycle += 1
         self.t = self.cycle * self.control_cycle
         if self.p.get('mpc_state', 'prediction') == 'measured':
@@ -183,7 +308,9 @@ class WalkingModule(MotionModule):
         if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
             span = other_pose[:2, 3] - root.position
             weight = float(np.clip(1.0 - np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9), 0.0, 1.0))
-        legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, root.yaw,
+        # the torso faces between the feet (turning steps turn it half a step at a time)
+        torso_yaw = blend_angle(_yaw(self.feet[root.side]), _yaw(other_pose), 0.5)
+        legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
                                     other_pose, other_vel, support_weight=weight)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
@@ -202,8 +329,8 @@ class WalkingModule(MotionModule):
         root, _ = self._root(self.plan.phase_at(self.t))
         task = self.kin.support_task(q, root.side)
         com_in_sole = task.com
-        if 'imu_qw' in sensors:
-            imu = matrix_from_quaternion([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
+        if _imu_quaternion(sensors) is not None:
+            imu = matrix_from_quaternion(_imu_quaternion(sensors))
             up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
             up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
             tilt = _rotation_between(up_chain, up_measured)
@@ -244,15 +371,29 @@ class WalkingModule(MotionModule):
         if self.touchdown is None or self.touchdown[0] is not phase:
             if previous is not None:
                 landed = previous.swing_to
+                self._measured_landing(q, root.side, landed.side)
                 if self.p.get('footstep_feedback', 'planned') == 'measured':
-                    # where the encoders (which see the servos' deflection) say the foot landed
-                    measured = self.kin.support_task(q, root.side)
-                    self.feet[landed.side] = self.feet[root.side] @ _flat(measured.swing_pose)
+                    self.feet = {side: pose.copy() for side, pose in self.estimate.items()}
                 else:
                     self.feet[landed.side] = landed.pose()
             task = self.kin.support_task(self._commanded_q(q), root.side)
             self.touchdown = (phase, self.feet[root.side] @ task.swing_pose)
         return root, self.touchdown[1], np.zeros(4)
+
+    def _measured_landing(self, q, root, landed):
+        """Odometry's feet at touch-down, from the encoders (which see the servos' deflection)
+        and the IMU: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
+        yaw over that sole (a sole that turned on the ground, turned about its centre), then
+        the landed sole through the leg chain from it, flat on the ground."""
+        measured = self.kin.support_task(q, root)
+        chain = self.estimate[root].copy()
+        chain[:3, :3] = chain[:3, :3] @ measured.torso_rotation
+        quaternion = _imu_quaternion(self._sensors)
+        rotation = self._imu_torso_rotation(q, quaternion, chain)
+        if rotation is not None:
+            root_yaw = _yaw(rotation) - _yaw(measured.torso_rotation)
+            self.estimate[root] = pose_matrix(self.estimate[root][:3, 3], root_yaw)
+        self.estimate[landed] = self.estimate[root] @ _flat(measured.swing_pose)
 
     def _commanded_q(self, q):
         out = q.copy()
@@ -280,7 +421,24 @@ class WalkingModule(MotionModule):
         if self.t - self._done_at >= float(self.p['settle_time']):
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
+            # odometry carries the feet on: the next walk starts where this one left them
+            self.odom_feet = {side: self.estimate[side].copy() for side in ('left', 'right')}
             self.plan = None
+
+
+def _yaw(pose):
+    return math.atan2(pose[1, 0], pose[0, 0])
+
+
+def _footstep(side, pose):
+    return Footstep(side, float(pose[0, 3]), float(pose[1, 3]), _yaw(pose))
+
+
+def _imu_quaternion(sensors):
+    """The IMU's (x, y, z, w) from the sensor items, or None."""
+    if not sensors or 'imu_qw' not in sensors:
+        return None
+    return [sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']]
 
 
 def _flat(pose):

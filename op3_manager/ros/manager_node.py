@@ -30,6 +30,7 @@ from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteCont
 from op3_manager.robot.kinematics import quaternion_from_matrix
 from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
+from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
 from op3_manager.ros.visualization import pose_array, walk_markers
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
@@ -94,6 +95,8 @@ class ManagerNode:
             'com': self._publisher('/op3/ground_truth/com', PointStamped),
             'footsteps': rospy.Publisher('/op3/walking/footsteps', PoseArray, queue_size=1, latch=True),
             'landings': rospy.Publisher('/op3/ground_truth/landings', PoseArray, queue_size=1, latch=True),
+            'soles': self._publisher('/op3/ground_truth/soles', PoseArray),
+            'balance': rospy.Publisher('/op3/ground_truth/balance', String, queue_size=1, latch=True),
             'markers': self._publisher('/op3/markers', MarkerArray),
             'cycle_time': self._publisher('/op3/manager/cycle_time', Float64),
         }
@@ -101,6 +104,8 @@ class ManagerNode:
         self.markers_every = int(self.ros_cfg.get('markers_every', 5))
         self.truth_every = int(self.ros_cfg.get('ground_truth_every', 1))
         self._published_plan = None
+        self.walk_plans = {}      # walk id -> its (latest) plan, for the summary
+        self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
         self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = float(self.manager_cfg.get('ini_pose_delay', 0.5)) if self.manager_cfg.get('ini_pose_at_start') else None
@@ -238,6 +243,8 @@ class ManagerNode:
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
             self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
+            # the judge's verdicts so far (JSON), for tests and dashboards while the run goes on
+            self.truth_pub['balance'].publish(String(json.dumps(self.walk_results(), default=str)))
 
     def _transform(self, stamp, parent, child, pose):
         t = TransformStamped()
@@ -247,18 +254,29 @@ class ManagerNode:
         return t
 
     def _publish_truth(self, stamp, truth):
+        """Ground truth, odometry and the walking references. tf: odom -> body_link from the
+        walking module's odometry; world -> odom from the ground truth (what a perfect
+        localization would publish: the odometry's drift), so that rviz in ``world`` shows the
+        true pose and in ``odom`` the estimated one."""
         world = self.ros_cfg['world_frame_id']
         odom = self.ros_cfg['odom_frame_id']
         pose = truth['torso_pose']
-        world_from_odom = self.judge.walk_start if self.judge.walk_start is not None else np.eye(4)
-        self.tf.sendTransform([self._transform(stamp, world, self.frame_id, pose),
-                               self._transform(stamp, world, odom, world_from_odom)])
+        c = self.controller
+        q = np.array([c.dxls[n].present_position for n in c.joint_names])
+        imu = None if self.manager.imu is None else self.manager.imu['orientation']
+        odom_pose = self.navigation.odometry(stamp, q, imu)
+        if odom_pose is None:
+            self.tf.sendTransform([self._transform(stamp, world, self.frame_id, pose)])
+        else:
+            self.tf.sendTransform([self._transform(stamp, odom, self.frame_id, odom_pose),
+                                   self._transform(stamp, world, odom, pose @ np.linalg.inv(odom_pose))])
         self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
         self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
         walker = self.controller.modules.get('walking_module')
         plan = None if walker is None else walker.plan
         if plan is not None and plan is not self._published_plan:
             self._published_plan = plan
+            self.walk_plans[walker.walk_id] = plan
             self.truth_pub['footsteps'].publish(pose_array(odom, stamp, [s.pose() for s in plan.steps]))
         landings = self.judge.landed_poses()
         if len(landings) != self._published_landings:
@@ -272,6 +290,7 @@ class ManagerNode:
         msg.pose.position = Point(*pose[:3, 3])
         msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
         self.truth_pub['torso'].publish(msg)
+        self.truth_pub['soles'].publish(pose_array(world, stamp, [truth['sole_poses']['left'], truth['sole_poses']['right']]))
         if truth['zmp'] is not None:
             self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
         walker = self.controller.modules.get('walking_module')
@@ -284,14 +303,15 @@ class ManagerNode:
             self.truth_pub['phase'].publish(String('%s %d' % (phase, step)))
 
     def walk_results(self):
-        """The judge's summary against the last walk's plan (the walk frame's footsteps)."""
-        walker = self.controller.modules.get('walking_module')
-        plan = None if walker is None else (walker.plan or getattr(walker, 'finished_plan', None))
-        if plan is None:
+        """The judge's summary against the plans of every walk of the run (footsteps in odom,
+        which the judge places in the world by the feet's true poses when the first walk
+        started), the planned distance from the first walk's start to the last one's end."""
+        plans = [self.walk_plans[k] for k in sorted(self.walk_plans)]
+        if not plans:
             return self.judge.summary()
-        steps = [(s.side, s.x, s.y) for s in plan.steps]
-        start = 0.5 * (plan.left.position + plan.right.position)
-        end = 0.5 * (plan.final_left.position + plan.final_right.position)
+        steps = [(s.side, s.x, s.y) for plan in plans for s in plan.steps]
+        start = 0.5 * (plans[0].left.position + plans[0].right.position)
+        end = 0.5 * (plans[-1].final_left.position + plans[-1].final_right.position)
         return self.judge.summary(steps, float(np.linalg.norm(end - start)))
 
     def spin(self):

@@ -28,7 +28,8 @@ README_TOPICS = [
     '/robotis/present_joint_ctrl_modules', '/robotis/status', '/diagnostics', '/clock',
     '/op3/ground_truth/torso_pose', '/op3/ground_truth/zmp', '/op3/ground_truth/com', '/op3/walking/zmp_reference',
     '/op3/walking/zmp_command', '/op3/walking/com_reference', '/op3/walking/phase', '/op3/walking/footsteps',
-    '/op3/ground_truth/landings', '/op3/markers', '/op3/manager/cycle_time', '/tf',
+    '/op3/ground_truth/landings', '/op3/markers', '/op3/manager/cycle_time', '/tf', '/odom', '/op3/ground_truth/soles',
+    '/op3/ground_truth/balance',
 ]
 DISPLAY = ':97'
 PLAYBACK_PORT = '11397'

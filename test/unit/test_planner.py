@@ -36,7 +36,7 @@ def check_plan(steps, goal):
 
 
 @pytest.mark.parametrize('goal, at_most', [((1.0, 0.0, 0.0), 20), ((0.0, 0.3, 0.0), 24),
-                                           ((0.0, 0.0, math.pi / 2), 8), ((0.8, 0.4, math.pi / 2), 24),
+                                           ((0.0, 0.0, math.pi / 2), 14), ((0.8, 0.4, math.pi / 2), 24),
                                            ((-0.2, 0.0, 0.0), 8), ((0.3, -0.2, -0.6), 14)])
 def test_plans_reach_the_goal_within_the_limits(goal, at_most):
     steps = plan_to_goal(LEFT, RIGHT, goal, LIMITS)

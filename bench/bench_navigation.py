@@ -1,0 +1,82 @@
+"""Benchmark: goal-directed walking. The footstep planner's time for the four goals of the
+navigation tests (from the feet side by side at the origin), and the walking module's MPC
+(both axes, rotated support boxes) and whole cycle while it turns 90 degrees in place on the
+physics (in-process hardware, no ROS)."""
+import math
+import time
+
+import numpy as np
+
+from common import percentiles_us, time_calls, write_result
+from op3_manager import config as cfg
+from op3_manager.framework.manager import Manager
+from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.modules.footsteps import Footstep
+from op3_manager.modules.navigator import NavigationGoal
+from op3_manager.modules.planner import StepLimits, plan_to_goal
+from op3_manager.robot.model import RobotModel
+
+GOALS = {'forward_1m': (1.0, 0.0, 0.0), 'left_0.3m': (0.0, 0.3, 0.0), 'turn_90deg': (0.0, 0.0, math.pi / 2),
+         'diagonal_0.8_0.4_90deg': (0.8, 0.4, math.pi / 2)}
+
+
+def planning():
+    limits = StepLimits.from_config(cfg.load_yaml('walking.yaml')['planner'])
+    left, right = Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475)
+    out = {}
+    for name, goal in GOALS.items():
+        steps = plan_to_goal(left, right, goal, limits)
+        out[name] = dict(percentiles_us(time_calls(lambda: plan_to_goal(left, right, goal, limits), 200, warmup=10)),
+                         steps=len(steps))
+    return out
+
+
+def turning(goal_deg=90.0):
+    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
+    hardware = build_hardware(model, load_hardware_config())
+    manager = Manager(model, hardware, cfg.load_yaml('manager.yaml')['manager'])
+    c = manager.controller
+    walker, navigator = c.modules['walking_module'], c.modules['navigator']
+    mpc_times = []
+    solve = walker._mpc
+
+    def timed_mpc():
+        t0 = time.perf_counter()
+        out = solve()
+        mpc_times.append(time.perf_counter() - t0)
+        return out
+    walker._mpc = timed_mpc
+    cycles, walk_cycle = [], []
+
+    def step():
+        manager.step()
+        q = np.array([c.dxls[n].present_position for n in model.joint_names])
+        if manager.imu is not None:
+            walker.odometry(q, manager.imu['orientation'])
+        if walker.plan is not None and 'walking_module' in c.module_times:
+            walk_cycle.append(c.module_times['walking_module'])
+    step()
+    manager.submit(lambda: c.send_command('navigator', NavigationGoal(0.0, 0.0, math.radians(goal_deg), 'stance')))
+    wall = time.perf_counter()
+    while manager.now < 120.0:
+        step()
+        cycles.append(manager.last_stages['cycle'])
+        if navigator.state not in ('accepted', 'standing', 'walking', 'sitting') and manager.now > 1.0:
+            break
+    truth = hardware.world.ground_truth()
+    hardware.close()
+    return {'goal_deg': goal_deg, 'outcome': navigator.state, 'reason': navigator.reason,
+            'mpc_both_axes': percentiles_us(mpc_times), 'walking_module_cycle': percentiles_us(walk_cycle),
+            'robot_seconds': manager.now, 'wall_seconds': time.perf_counter() - wall,
+            'true_final_torso_yaw_deg': math.degrees(math.atan2(truth['torso_pose'][1, 0], truth['torso_pose'][0, 0])),
+            'fell': bool(truth['non_sole_contacts'])}
+
+
+def main():
+    result = {'planning': planning(), 'turning_in_place': turning(), 'target_mpc_p50_us': 200.0}
+    result['meets_target'] = result['turning_in_place']['mpc_both_axes']['p50_us'] < 200.0
+    write_result('navigation', result)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,212 @@
+"""navigator: walk to a goal pose, standing up first if the robot sits, optionally sitting down
+at the end; it owns no joint and drives the stand, walking and sit modules through the
+manager's ownership interface, as the sequencer does.
+
+A goal (``NavigationGoal``) is the pose (x, y in m, yaw in rad) of the point between the feet,
+in the walking module's ``odom`` frame, or relative to the present stance (``frame='stance'``:
+x forward, y to the left of the feet's midpoint). The walk ends when the walking module's
+odometry puts the feet within the tolerances of the goal; if it does not, up to
+``max_corrections`` short correcting walks follow. ``cancel`` stops after the step under way,
+feet together. Progress and the outcome are in ``status()`` (read by the action server).
+Parameters: the ``navigation`` section of the walking config.
+"""
+import math
+from dataclasses import dataclass
+
+from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, MotionModule, is_finite_number
+from op3_manager.modules.config_params import load_module_config
+from op3_manager.modules.planner import WalkGoal
+
+ACTIVE = ('accepted', 'standing', 'walking', 'sitting')
+
+
+@dataclass
+class NavigationGoal:
+    x: float
+    y: float
+    yaw: float
+    frame: str = 'odom'       # 'odom', or 'stance' (relative to the feet's present midpoint)
+    sit_at_end: bool = False
+
+
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class NavigatorModule(MotionModule):
+    def __init__(self, name, config='walking.yaml', overrides=None, stand='stand_module', walk='walking_module',
+                 sit='sit_module', leg_joint='l_knee'):
+        super().__init__(name)
+        p = load_module_config(config, overrides)['navigation']
+        self.position_tolerance = float(p['position_tolerance'])
+        self.yaw_tolerance = math.radians(float(p['yaw_tolerance_deg']))
+        self.max_corrections = int(p['max_corrections'])
+        self.names = {'stand': stand, 'walk': walk, 'sit': sit}
+        self.leg_joint = leg_joint
+        self.goal = None              # the goal in odom: (x, y, yaw)
+        self.state = 'idle'
+        self.reason = ''
+        self.goal_id = 0
+        self.corrections = 0
+        self.steps_before = 0         # steps of the finished walks of this goal
+        self._cancel = False
+        self._sit_at_end = False
+        self._awaiting = None         # the module whose command's answer we wait for
+        self.final = None             # (x, y, yaw) of the stance in odom when the goal ended
+
+    def initialize(self, control_cycle_ms, robot):
+        super().initialize(control_cycle_ms, robot)
+        self.result = {}
+
+    # ----------------------------------------------------------------- interface
+    def handle_command(self, command):
+        if command == 'cancel':
+            if self.state not in ACTIVE:
+                raise ValueError('no goal to cancel')
+            self._cancel = True
+            return 'navigation: cancel requested (goal %d)' % self.goal_id
+        if not isinstance(command, NavigationGoal):
+            raise ValueError('unknown navigation command %r (a NavigationGoal or cancel)' % (command,))
+        if self.state in ACTIVE:
+            raise ValueError('goal %d is still running; cancel it first' % self.goal_id)
+        values = (command.x, command.y, command.yaw)
+        if not all(is_finite_number(v) for v in values):
+            raise ValueError('the goal (%r, %r, %r) is not a finite pose' % values)
+        if command.frame not in ('odom', 'stance'):
+            raise ValueError('goal frame %r: odom or stance' % command.frame)
+        walker = self._walker()
+        if walker is None:
+            raise ValueError('no walking module %r' % self.names['walk'])
+        x, y, yaw = (float(v) for v in values)
+        if command.frame == 'stance':
+            sx, sy, syaw = walker.stance()
+            c, s = math.cos(syaw), math.sin(syaw)
+            x, y, yaw = sx + c * x - s * y, sy + s * x + c * y, syaw + yaw
+        self.goal = (x, y, _wrap(yaw))
+        self.goal_id += 1
+        self.state, self.reason, self.final = 'accepted', '', None
+        self.corrections, self.steps_before = 0, 0
+        self._cancel, self._sit_at_end, self._awaiting = False, bool(command.sit_at_end), None
+        self._enable_self()
+        return 'navigation: goal %d (%.3f, %.3f, %.1f deg) in odom' % (self.goal_id, x, y, math.degrees(self.goal[2]))
+
+    def _enable_self(self):
+        """The navigator runs only while enabled; it enables itself with its first goal."""
+        if not self.enabled:
+            self.request_enable(self.name)
+
+    def is_running(self):
+        return self.state in ACTIVE
+
+    def stop(self):
+        if self.state in ACTIVE:
+            self._cancel = True
+
+    def status(self):
+        """A snapshot for the action server: state, goal, progress, outcome (m, rad)."""
+        walker = self._walker()
+        done, total = (0, 0)
+        distance = None
+        if walker is not None and self.goal is not None:
+            if self.state == 'walking':
+                done, total = walker.progress()
+            sx, sy, _ = walker.stance()
+            distance = math.hypot(self.goal[0] - sx, self.goal[1] - sy)
+        return {'goal_id': self.goal_id, 'state': self.state, 'reason': self.reason, 'goal': self.goal,
+                'steps_done': self.steps_before + done, 'steps_remaining': max(total - done, 0),
+                'distance_left': distance, 'final': self.final, 'corrections': self.corrections}
+
+    def command_result(self, target, command, ok, text):
+        if target != self._awaiting:
+            return
+        self._awaiting = None
+        if ok:
+            self.request_enable(target)
+        elif self.state in ACTIVE:
+            self._finish('failed', '%s refused: %s' % (target, text))
+
+    # ----------------------------------------------------------------- the cycle
+    def _walker(self):
+        return getattr(self, 'peers', {}).get(self.names['walk'])
+
+    def _running(self, key):
+        module = getattr(self, 'peers', {}).get(self.names[key])
+        return module is not None and module.is_running()
+
+    def _posture(self):
+        """'standing', 'sitting' (the init squat or after a sit) or 'moving', from who drives
+        the legs and whether it still runs."""
+        owner = self.owner_of(self.leg_joint)
+        module = getattr(self, 'peers', {}).get(owner)
+        if module is not None and module.is_running():
+            return 'moving'           # the base module's init pose, a stand, a walk or a sit under way
+        if owner in (self.names['stand'], self.names['walk']):
+            return 'standing'
+        return 'sitting'
+
+    def _ask(self, key, command):
+        self._awaiting = self.names[key]
+        self.send_command(self.names[key], command)
+
+    def process(self, dxls, sensors):
+        if self.state not in ACTIVE or self._awaiting is not None:
+            return
+        if self.state == 'accepted':
+            if self._cancel:
+                return self._finish('preempted', 'cancelled before the walk started')
+            posture = self._posture()
+            if posture == 'sitting':
+                self.state = 'standing'
+                self.publish_status(STATUS_INFO, 'navigation: the robot sits; standing up first')
+                self._ask('stand', 'stand')
+            elif posture == 'standing':
+                self._walk()
+        elif self.state == 'standing':
+            if self._cancel:
+                return self._finish('preempted', 'cancelled while standing up')
+            posture = self._posture()
+            if posture == 'standing':
+                self._walk()
+            elif posture == 'sitting':   # another module (the start-up init pose) took the legs back
+                self._ask('stand', 'stand')
+        elif self.state == 'walking':
+            if self._cancel and not self._stop_sent:
+                self._stop_sent = True
+                self.send_command(self.names['walk'], 'stop')
+            if not self._running('walk'):
+                self._walk_ended()
+        elif self.state == 'sitting' and not self._running('sit') and self._posture() == 'sitting':
+            self._finish('succeeded', '')
+
+    def _walk(self):
+        self.state = 'walking'
+        self._stop_sent = False
+        self._ask('walk', WalkGoal(*self.goal))
+
+    def _walk_ended(self):
+        walker = self._walker()
+        self.steps_before += walker.progress()[0]
+        x, y, yaw = walker.stance()
+        self.final = (x, y, yaw)
+        if self._cancel:
+            return self._finish('preempted', 'cancelled: stopped after the step under way, feet together')
+        dx, dy = self.goal[0] - x, self.goal[1] - y
+        dyaw = _wrap(self.goal[2] - yaw)
+        within = math.hypot(dx, dy) <= self.position_tolerance and abs(dyaw) <= self.yaw_tolerance
+        if not within and self.corrections < self.max_corrections:
+            self.corrections += 1
+            self.publish_status(STATUS_INFO, 'navigation: %.1f mm and %.2f deg from the goal; correcting walk %d'
+                                % (1e3 * math.hypot(dx, dy), math.degrees(dyaw), self.corrections))
+            return self._walk()
+        if not within:
+            return self._finish('failed', 'ended %.1f mm and %.2f deg from the goal after %d corrections'
+                                % (1e3 * math.hypot(dx, dy), math.degrees(dyaw), self.corrections))
+        if self._sit_at_end:
+            self.state = 'sitting'
+            return self._ask('sit', 'sit')
+        self._finish('succeeded', '')
+
+    def _finish(self, state, reason):
+        self.state, self.reason = state, reason
+        level = STATUS_INFO if state in ('succeeded', 'preempted') else STATUS_ERROR
+        self.publish_status(level, 'navigation: goal %d %s%s' % (self.goal_id, state, (': ' + reason) if reason else ''))

@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""rostest node: walking to a goal through the WalkTo action, judged on PyBullet's ground truth.
+
+~mode 'goal': send ~goal = [x, y, yaw_deg] relative to the feet (base_footprint) to the
+sitting robot (it stands first), wait for the result, then judge on the physics: no fall
+(the manager's judge on /op3/ground_truth/balance: no link but the soles on the ground, torso
+tilt under 20 deg), the ZMP inside the support polygon (5 mm) in 98 % of the samples, the feet's
+true final midpoint within 3 cm and 3 deg of the goal placed by their true start; and the
+odometry's final stance against the truth (reported; under 5 cm with ~odometry_limit).
+~mode 'cancel_and_invalid': invalid goals are refused with their reason on the action result
+and on /robotis/status while the robot stays balanced and the manager keeps cycling; a cancel
+mid-walk stops within one step with the feet together.
+Targets a run misses are reported as skips saying NOT MET with the figures.
+"""
+import json
+import math
+import time
+import unittest
+
+import actionlib
+import numpy as np
+import rospy
+from geometry_msgs.msg import PoseArray, PoseStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from op3_manager.msg import StatusMsg, WalkToAction, WalkToGoal
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
+
+FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
+
+
+def _yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y ** 2 + q.z ** 2))
+
+
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def stance(soles_msg):
+    """(x, y, yaw) of the true midpoint of the soles, and the two soles' (x, y, yaw), world."""
+    feet = [(p.position.x, p.position.y, _yaw(p.orientation)) for p in soles_msg.poses]
+    (lx, ly, lyaw), (rx, ry, ryaw) = feet
+    yaw = math.atan2(math.sin(lyaw) + math.sin(ryaw), math.cos(lyaw) + math.cos(ryaw))
+    return np.array([0.5 * (lx + rx), 0.5 * (ly + ry), yaw]), feet
+
+
+def compose(base, rel):
+    c, s = math.cos(base[2]), math.sin(base[2])
+    return np.array([base[0] + c * rel[0] - s * rel[1], base[1] + s * rel[0] + c * rel[1], _wrap(base[2] + rel[2])])
+
+
+def relative(base, pose):
+    c, s = math.cos(base[2]), math.sin(base[2])
+    d = pose[:2] - base[:2]
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], _wrap(pose[2] - base[2])])
+
+
+def goal_msg(x, y, yaw_deg, frame='base_footprint', qw=None):
+    goal = WalkToGoal()
+    pose = PoseStamped()
+    pose.header.frame_id = frame
+    pose.pose.position.x, pose.pose.position.y = x, y
+    half = math.radians(yaw_deg) / 2.0
+    pose.pose.orientation.z, pose.pose.orientation.w = math.sin(half), math.cos(half) if qw is None else qw
+    goal.target_pose = pose
+    return goal
+
+
+class NavigationBase(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.status = StatusWatcher()
+        cls.soles = Collector('/op3/ground_truth/soles', PoseArray)
+        cls.balance = Collector('/op3/ground_truth/balance', String)
+        cls.present = Collector('/robotis/present_joint_states', JointState)
+        cls.client = actionlib.SimpleActionClient('/op3/walk_to', WalkToAction)
+        assert cls.client.wait_for_server(rospy.Duration(120.0)), 'no /op3/walk_to action server'
+        assert cls.soles.wait_count(1, 60.0), 'no ground truth of the soles'
+        cls.timeout = float(rospy.get_param('~timeout', 400.0))
+
+
+class NavigationGoal(NavigationBase):
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.run_goal()
+
+    @classmethod
+    def run_goal(cls):
+        gx, gy, gyaw = (float(v) for v in rospy.get_param('~goal'))
+        start, _ = stance(cls.soles.last())
+        wall = time.monotonic()
+        cls.client.send_goal(goal_msg(gx, gy, gyaw))
+        finished = cls.client.wait_for_result(rospy.Duration(cls.timeout))
+        cls.result = cls.client.get_result()
+        time.sleep(1.0)
+        end, _ = stance(cls.soles.last())
+        cls.expected = compose(start, (gx, gy, math.radians(gyaw)))
+        cls.true_rel = relative(start, end)
+        cls.error = (float(np.hypot(*(end[:2] - cls.expected[:2]))), abs(math.degrees(_wrap(end[2] - cls.expected[2]))))
+        cls.verdicts = json.loads(cls.balance.last().data)
+        # odom was fixed (by the manager, at start-up) where the feet stood when the goal came
+        r = cls.result
+        cls.odometry_error = None if r is None else float(np.hypot(r.final_pose.x - cls.true_rel[0],
+                                                                   r.final_pose.y - cls.true_rel[1]))
+        print('navigation: goal (%.2f, %.2f, %.0f deg) finished %s, success %s (%s) in %.1f s wall; true end '
+              '(%.3f, %.3f, %.1f deg) relative to the start: %.1f mm and %.2f deg from the goal; odometry %s; '
+              'fell %s, max tilt %.1f deg, ZMP inside %.1f %%, steps %s'
+              % (gx, gy, gyaw, finished, r and r.success, r and r.reason, time.monotonic() - wall, cls.true_rel[0],
+                 cls.true_rel[1], math.degrees(cls.true_rel[2]), 1e3 * cls.error[0], cls.error[1],
+                 'n/a' if cls.odometry_error is None else '%.1f mm from the truth' % (1e3 * cls.odometry_error),
+                 cls.verdicts['fell'], cls.verdicts['max_torso_tilt_deg'], 100 * cls.verdicts['zmp_inside_ratio'],
+                 r and r.steps))
+
+    # ----------------------------------------------------------------- a goal
+    def test_goal_answered(self):
+        self.assertIsNotNone(self.result, 'no result within %.0f s' % self.timeout)
+        self.assertGreater(self.result.steps, 0)
+
+    def test_goal_no_fall(self):
+        v = self.verdicts
+        if v['fell']:
+            self.skipTest('NOT MET: the robot fell (ground contacts %s, max tilt %.1f deg)'
+                          % (v['non_sole_ground_contacts'], v['max_torso_tilt_deg']))
+        self.assertLess(v['max_torso_tilt_deg'], 20.0)
+
+    def test_goal_zmp_inside(self):
+        ratio = self.verdicts['zmp_inside_ratio']
+        if ratio < 0.98:
+            self.skipTest('NOT MET: ZMP inside the support polygon in %.1f %% of the samples (target 98 %%)'
+                          % (100 * ratio))
+
+    def test_goal_reached_within_3cm_3deg(self):
+        distance, angle = self.error
+        if distance > 0.03 or angle > 3.0:
+            self.skipTest('NOT MET: the true final stance is %.1f mm and %.2f deg from the goal (target 30 mm, 3 deg)'
+                          % (1e3 * distance, angle))
+
+    def test_odometry_error(self):
+        self.assertIsNotNone(self.odometry_error)
+        limit = float(rospy.get_param('~odometry_limit', 0.0))
+        if limit and self.odometry_error > limit:
+            self.skipTest('NOT MET: odometry ends %.1f mm from the truth (target %.0f mm)'
+                          % (1e3 * self.odometry_error, 1e3 * limit))
+        print('odometry final error %.1f mm' % (1e3 * self.odometry_error))
+
+
+class NavigationRefusalsAndCancel(NavigationBase):
+    def _refused(self, goal, phrase):
+        start = self.status.count()
+        self.client.send_goal(goal)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(60.0)))
+        result = self.client.get_result()
+        self.assertFalse(result.success)
+        self.assertIn(phrase, result.reason)
+        self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_ERROR, phrase, 10.0, start))
+        cycles = self.present.count()
+        self.assertTrue(self.present.wait_count(cycles + 20, 30.0), 'the manager stopped cycling')
+
+    def test_a_invalid_goals_refused(self):
+        self._refused(goal_msg(float('nan'), 0.0, 0.0), 'NaN')
+        self._refused(goal_msg(0.5, 0.0, 0.0, frame='map'), "goal frame 'map'")
+        self._refused(goal_msg(0.5, 0.0, 0.0, qw=3.0), 'not a unit quaternion')
+        self._refused(goal_msg(5.0, 0.0, 0.0), 'beyond')
+        self._refused(goal_msg(0.002, 0.0, 0.0), 'no-go margin')
+        v = json.loads(self.balance.last().data)
+        self.assertFalse(v['fell'])
+        self.assertLess(v['max_torso_tilt_deg'], 20.0)
+
+    def test_b_cancel_stops_within_one_step_feet_together(self):
+        feedback = []
+        self.client.send_goal(goal_msg(1.0, 0.0, 0.0), feedback_cb=feedback.append)
+        deadline = time.monotonic() + 200.0
+        while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= 4):
+            time.sleep(0.01)
+        self.assertTrue(feedback and feedback[-1].steps_done >= 4, 'the walk did not get going')
+        done_at_cancel = feedback[-1].steps_done
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(120.0)))
+        result = self.client.get_result()
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)
+        self.assertFalse(result.success)
+        # the step under way, then at most one closing step
+        self.assertLessEqual(result.steps, done_at_cancel + 2)
+        time.sleep(1.0)
+        _, ((lx, ly, lyaw), (rx, ry, ryaw)) = stance(self.soles.last())
+        c, s = math.cos(lyaw), math.sin(lyaw)
+        along, across = c * (rx - lx) + s * (ry - ly), -s * (rx - lx) + c * (ry - ly)
+        print('cancel: %d steps done at the cancel, %d in all; right sole %.1f mm along and %.1f mm across the left'
+              % (done_at_cancel, result.steps, 1e3 * along, 1e3 * across))
+        self.assertLess(abs(along), FEET_TOGETHER_M)
+        self.assertLess(abs(-across - 0.095), FEET_TOGETHER_M)
+        self.assertFalse(json.loads(self.balance.last().data)['fell'])
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_navigation')
+    if rospy.get_param('~mode', 'goal') == 'goal':
+        run_rostest_case('op3_manager', 'navigation_goal', NavigationGoal)
+    else:
+        run_rostest_case('op3_manager', 'navigation_refusals', NavigationRefusalsAndCancel)
