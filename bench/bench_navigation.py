@@ -14,6 +14,7 @@ from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.modules.planner import StepLimits, plan_to_goal
+from op3_manager.robot.kinematics import yaw_of
 from op3_manager.robot.model import RobotModel
 
 GOALS = {'forward_1m': (1.0, 0.0, 0.0), 'left_0.3m': (0.0, 0.3, 0.0), 'turn_90deg': (0.0, 0.0, math.pi / 2),
@@ -68,7 +69,7 @@ def turning(goal_deg=90.0):
     return {'goal_deg': goal_deg, 'outcome': navigator.state, 'reason': navigator.reason,
             'mpc_both_axes': percentiles_us(mpc_times), 'walking_module_cycle': percentiles_us(walk_cycle),
             'robot_seconds': manager.now, 'wall_seconds': time.perf_counter() - wall,
-            'true_final_torso_yaw_deg': math.degrees(math.atan2(truth['torso_pose'][1, 0], truth['torso_pose'][0, 0])),
+            'true_final_torso_yaw_deg': math.degrees(yaw_of(truth['torso_pose'])),
             'fell': bool(truth['non_sole_contacts'])}
 
 

@@ -10,11 +10,8 @@ import math
 
 import numpy as np
 
+from op3_manager.robot.kinematics import yaw_of
 from op3_manager.robot.support import signed_distance, support_polygon
-
-
-def _yaw(pose):
-    return math.atan2(pose[1, 0], pose[0, 0])
 
 
 def _tilt_deg(pose):
@@ -23,7 +20,7 @@ def _tilt_deg(pose):
 
 def walk_frame_in_world(left_pose, right_pose):
     """The walk frame's world pose from the two soles' world poses at the walk's start."""
-    yaw = _yaw(left_pose)
+    yaw = yaw_of(left_pose)
     m = np.eye(4)
     c, s = math.cos(yaw), math.sin(yaw)
     m[:2, :2] = [[c, -s], [s, c]]

@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from op3_manager.robot.kinematics import wrap_angle
+
 
 @dataclass
 class Footstep:
@@ -102,27 +104,27 @@ class GaitPlan:
                 return phase
         return self.phases[-1]
 
-    def zmp_reference(self, t):
-        """The centre of the ZMP box at time t (world x, y): the support foot in single
-        support, moving linearly between the feet in double support; after the end, the
-        middle of the final feet."""
+    def _zmp_box_between(self, t):
+        """(from, to, s): the ZMP box at time t lies a share s of the way from Footstep
+        ``from`` to ``to``: the support foot in single support (s = 0), moving linearly between
+        the feet in double support; after the end, the middle of the final feet."""
         if t >= self.duration:
-            return self.phases[-1].next_support.position
+            end = self.phases[-1].next_support
+            return end, end, 0.0
         phase = self.phase_at(max(t, 0.0))
         if phase.kind == 'ss':
-            return phase.support.position
-        s = (t - phase.start) / phase.duration
-        return (1.0 - s) * phase.support.position + s * phase.next_support.position
+            return phase.support, phase.support, 0.0
+        return phase.support, phase.next_support, (t - phase.start) / phase.duration
+
+    def zmp_reference(self, t):
+        """The centre of the ZMP box at time t (world x, y)."""
+        a, b, s = self._zmp_box_between(t)
+        return (1.0 - s) * a.position + s * b.position
 
     def zmp_reference_yaw(self, t):
         """Orientation (rad) of the ZMP box at time t (the support foot's, blended in DS)."""
-        if t >= self.duration:
-            return self.phases[-1].next_support.yaw
-        phase = self.phase_at(max(t, 0.0))
-        if phase.kind == 'ss':
-            return phase.support.yaw
-        s = (t - phase.start) / phase.duration
-        return blend_angle(phase.support.yaw, phase.next_support.yaw, s)
+        a, b, s = self._zmp_box_between(t)
+        return blend_angle(a.yaw, b.yaw, s)
 
 
 def sampled_zmp_reference(plan, delta, extra_samples):
@@ -168,8 +170,7 @@ def _middle(a, b):
 
 
 def blend_angle(a, b, s):
-    d = (b - a + np.pi) % (2 * np.pi) - np.pi
-    return a + s * d
+    return a + s * wrap_angle(b - a)
 
 
 def gait_plan(left, right, steps, params):

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, MotionModule, is_finite_number
 from op3_manager.modules.config_params import load_module_config
 from op3_manager.modules.planner import WalkGoal
+from op3_manager.robot.kinematics import wrap_angle
 
 ACTIVE = ('accepted', 'standing', 'walking', 'sitting')
 
@@ -27,10 +28,6 @@ class NavigationGoal:
     yaw: float
     frame: str = 'odom'       # 'odom', or 'stance' (relative to the feet's present midpoint)
     sit_at_end: bool = False
-
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class NavigatorModule(MotionModule):
@@ -82,7 +79,7 @@ class NavigatorModule(MotionModule):
             sx, sy, syaw = walker.stance()
             c, s = math.cos(syaw), math.sin(syaw)
             x, y, yaw = sx + c * x - s * y, sy + s * x + c * y, syaw + yaw
-        self.goal = (x, y, _wrap(yaw))
+        self.goal = (x, y, wrap_angle(yaw))
         self.goal_id += 1
         self.state, self.reason, self.final = 'accepted', '', None
         self.corrections, self.steps_before = 0, 0
@@ -191,7 +188,7 @@ class NavigatorModule(MotionModule):
         if self._cancel:
             return self._finish('preempted', 'cancelled: stopped after the step under way, feet together')
         dx, dy = self.goal[0] - x, self.goal[1] - y
-        dyaw = _wrap(self.goal[2] - yaw)
+        dyaw = wrap_angle(self.goal[2] - yaw)
         within = math.hypot(dx, dy) <= self.position_tolerance and abs(dyaw) <= self.yaw_tolerance
         if not within and self.corrections < self.max_corrections:
             self.corrections += 1

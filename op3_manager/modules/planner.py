@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from op3_manager.modules.footsteps import Footstep
+from op3_manager.robot.kinematics import wrap_angle
 
 
 class PlanningError(ValueError):
@@ -46,10 +47,6 @@ class StepLimits:
         return cls(**{k: float(cfg[k]) for k in cls.__dataclass_fields__})
 
 
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def foot_beside(support, side, spacing):
     """The pose of foot ``side`` standing side by side with ``support`` (a Footstep), the
     sole centres ``spacing`` (m) apart."""
@@ -76,7 +73,7 @@ def plan_to_goal(left, right, goal, limits, first_swing=None):
     if distance > limits.max_distance:
         raise PlanningError('the goal is %.2f m away, beyond the %.2f m the planner accepts'
                             % (distance, limits.max_distance))
-    if 1e-6 < distance < limits.no_go_margin and abs(_wrap(gyaw - left.yaw)) < 1e-6:
+    if 1e-6 < distance < limits.no_go_margin and abs(wrap_angle(gyaw - left.yaw)) < 1e-6:
         raise PlanningError('the goal is %.3f m away, inside the %.3f m no-go margin (too small a move to step)'
                             % (distance, limits.no_go_margin))
     candidates = [_greedy(left, right, (gx, gy, gyaw), limits, first_swing)]
@@ -121,7 +118,7 @@ def _first_swing(left, right, gx, gy, gyaw):
     yaw = left.yaw
     mid = np.array([0.5 * (left.x + right.x), 0.5 * (left.y + right.y)])
     lateral = -math.sin(yaw) * (gx - mid[0]) + math.cos(yaw) * (gy - mid[1])
-    turn = _wrap(gyaw - yaw)
+    turn = wrap_angle(gyaw - yaw)
     if abs(turn) > 1e-6:
         return 'left' if turn > 0 else 'right'
     return 'left' if lateral >= 0 else 'right'
@@ -137,19 +134,19 @@ def _limited_step(support, swing_now, target, side, limits):
     lateral = sign * fy                                  # outward distance from the support
     fx = min(max(fx, -limits.backward), limits.forward)
     lateral = min(max(lateral, limits.min_spacing), limits.foot_spacing + limits.sideways)
-    turn = _wrap(target.yaw - support.yaw)
+    turn = wrap_angle(target.yaw - support.yaw)
     # turning: the inner foot may open at most ``turn`` beyond the support; never cross it
     turn = min(max(turn, -limits.turn), limits.turn)
     if sign * turn < 0:  # the foot turns towards the support foot: keep it from crossing
         turn = max(turn, -limits.turn / 2.0) if sign > 0 else min(turn, limits.turn / 2.0)
     fy = sign * lateral
-    return Footstep(side, support.x + c * fx - s * fy, support.y + s * fx + c * fy, _wrap(support.yaw + turn))
+    return Footstep(side, support.x + c * fx - s * fy, support.y + s * fx + c * fy, wrap_angle(support.yaw + turn))
 
 
 def _at_goal(feet, gx, gy, gyaw, limits, tol=1e-6):
     for side in ('left', 'right'):
         want = _foot_at((gx, gy), gyaw, side, limits.foot_spacing)
         f = feet[side]
-        if abs(f.x - want.x) > tol or abs(f.y - want.y) > tol or abs(_wrap(f.yaw - want.yaw)) > tol:
+        if abs(f.x - want.x) > tol or abs(f.y - want.y) > tol or abs(wrap_angle(f.yaw - want.yaw)) > tol:
             return False
     return True

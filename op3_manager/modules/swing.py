@@ -7,6 +7,7 @@ velocity and acceleration at lift-off and touch-down, so the sole lands flat and
 import numpy as np
 
 from op3_manager.modules.trajectory import cubic_blend
+from op3_manager.robot.kinematics import wrap_angle
 
 
 def swing_height_profile(s):
@@ -22,7 +23,7 @@ def swing_pose(start, target, height, t, duration, lead=0.0):
     before the sole comes down; the height profile keeps the full duration."""
     horizontal = max(duration - lead, 1e-6)
     s, ds = cubic_blend(t, horizontal)
-    d_yaw = (target.yaw - start.yaw + np.pi) % (2 * np.pi) - np.pi
+    d_yaw = wrap_angle(target.yaw - start.yaw)
     pos = np.array([start.x + s * (target.x - start.x), start.y + s * (target.y - start.y), 0.0, start.yaw + s * d_yaw])
     vel = np.array([ds * (target.x - start.x), ds * (target.y - start.y), 0.0, ds * d_yaw])
     phase = min(max(t / duration, 0.0), 1.0) if duration > 0 else 1.0

@@ -15,8 +15,8 @@ configured straight walk from the current stance), ``stop`` (finish the current 
 feet, stop); and a ``WalkGoal`` (planner.py: walk to a pose in odom), refused with the
 planner's reason when it cannot be planned.
 Odometry (``odometry``): the torso's odom pose from the leg chain of the foot on the ground
-(its odom pose the plan's footstep, or the measured landing) and the IMU's orientation, its
-yaw taken relative to the IMU's yaw when odom was fixed.
+(at its odom pose as measured when it landed) and the IMU's orientation, its yaw taken
+relative to the IMU's yaw when odom was fixed.
 """
 import math
 
@@ -30,7 +30,7 @@ from op3_manager.modules.kinematic_control import KinematicController, pose_matr
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.swing import swing_pose
-from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew
+from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew, wrap_angle, yaw_of
 
 
 class WalkingModule(MotionModule):
@@ -45,7 +45,9 @@ class WalkingModule(MotionModule):
         self.limits = StepLimits.from_config(c['planner'])
         self.plan = None
         self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
-        self.odom_feet = None      # side -> 4x4 odom pose of each sole while no walk runs
+        # odometry's feet: side -> 4x4 odom pose of each sole, each landing measured (leg chain and
+        # IMU yaw) whatever feet the controller works from; kept from walk to walk
+        self.estimate = None
         self._imu_yaw_offset = None
         self._last_q = None
         self._pending_plan = None
@@ -99,7 +101,7 @@ class WalkingModule(MotionModule):
         ValueError with the planner's reason when it cannot."""
         if self.plan is not None or self._start_requested:
             raise ValueError('already walking')
-        if self._last_q is None and self.odom_feet is None:
+        if self._last_q is None and self.estimate is None:
             raise ValueError('walk_to: the robot has not been seen yet (no odometry)')
         left, right = self._stance(self._last_q)
         try:
@@ -117,33 +119,29 @@ class WalkingModule(MotionModule):
     def _anchor(self, q):
         """Fix the odom frame: origin between the soles, x along the left sole."""
         right_in_left = self.kin.support_task(q, 'left').swing_pose
-        yaw = math.atan2(right_in_left[1, 0], right_in_left[0, 0])
         mid = 0.5 * right_in_left[:2, 3]
         odom_from_left = pose_matrix([-mid[0], -mid[1], 0.0], 0.0)
-        self.odom_feet = {'left': odom_from_left, 'right': odom_from_left @ _flat(right_in_left)}
+        self.estimate = {'left': odom_from_left, 'right': odom_from_left @ _flat(right_in_left)}
         self._imu_yaw_offset = None
 
     def _stance(self, q):
         """The feet (Footsteps, odom) a new walk starts from: the left sole where odometry
         last had it, the right where the leg chain puts it from the left (flat on the ground)."""
-        if self.odom_feet is None:
+        if self.estimate is None:
             self._anchor(q)
-        left_pose = self.odom_feet['left']
-        right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose) if q is not None else self.odom_feet['right']
+        left_pose = self.estimate['left']
+        right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose) if q is not None else self.estimate['right']
         return _footstep('left', left_pose), _footstep('right', right_pose)
 
     def stance(self):
-        """(x, y, yaw) in odom of the point between the soles, as odometry has the feet (the
-        walk's feet while walking)."""
-        feet = self.estimate if self.plan is not None else self.odom_feet
-        if feet is None:
+        """(x, y, yaw) in odom of the point between the soles, as odometry has the feet."""
+        if self.estimate is None:
             if self._last_q is None:
                 return 0.0, 0.0, 0.0
             self._anchor(self._last_q)
-            feet = self.odom_feet
-        left, right = feet['left'], feet['right']
+        left, right = self.estimate['left'], self.estimate['right']
         return (0.5 * float(left[0, 3] + right[0, 3]), 0.5 * float(left[1, 3] + right[1, 3]),
-                blend_angle(_yaw(left), _yaw(right), 0.5))
+                blend_angle(yaw_of(left), yaw_of(right), 0.5))
 
     def progress(self):
         """(steps done, steps planned) of the walk under way or the last one."""
@@ -167,13 +165,10 @@ class WalkingModule(MotionModule):
         about z so that its yaw matches the chain's when the odom frame was fixed."""
         q = np.asarray(q, dtype=float)
         self._last_q = q
-        if self.odom_feet is None:
+        if self.estimate is None:
             self._anchor(q)
-        if self.plan is not None:
-            side = self._root(self.plan.phase_at(self.t))[0].side
-            sole = self.estimate[side]
-        else:
-            side, sole = 'left', self.odom_feet['left']
+        side = self._root(self.plan.phase_at(self.t))[0].side if self.plan is not None else 'left'
+        sole = self.estimate[side]
         frames = self.kin.frames(q)
         task = self.kin.support_task(q, side, frames)
         pose = np.eye(4)
@@ -194,7 +189,7 @@ class WalkingModule(MotionModule):
         imu_in_body = self.kin.link_pose(q, self.robot.config['imu_link'], frames=frames)[:3, :3]
         body_in_imu_world = matrix_from_quaternion(imu_quaternion) @ imu_in_body.T
         if self._imu_yaw_offset is None:
-            self._imu_yaw_offset = _yaw(body_in_imu_world) - _yaw(chain_pose)
+            self._imu_yaw_offset = yaw_of(body_in_imu_world) - yaw_of(chain_pose)
         return yaw_matrix(-self._imu_yaw_offset) @ body_in_imu_world
 
     # ----------------------------------------------------------------- the cycle
@@ -215,7 +210,6 @@ class WalkingModule(MotionModule):
         # the feet's odom poses the controller works from: the plan's, or with footstep_feedback
         # 'measured', each landing as the measured leg chain reports it
         self.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
-        # odometry's feet: each landing measured (leg chain and IMU yaw), whatever the controller uses
         self.estimate = {side: pose.copy() for side, pose in self.feet.items()}
         self.controller.reset(q_goal)
         com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
@@ -250,7 +244,7 @@ class WalkingModule(MotionModule):
             swing = 'right' if support == 'left' else 'left'
             beside = foot_beside(feet[support], swing, self.limits.foot_spacing)
             if np.hypot(beside.x - feet[swing].x, beside.y - feet[swing].y) > 1e-6 or \
-                    abs(blend_angle(feet[swing].yaw, beside.yaw, 1.0) - feet[swing].yaw) > 1e-6:
+                    abs(wrap_angle(beside.yaw - feet[swing].yaw)) > 1e-6:
                 steps.append(beside)
         old = self.plan
         self.plan = type(old)(old.left, old.right, steps, old.first_support, old.t_ss, old.t_ds, old.t_initial_ds,
@@ -309,7 +303,7 @@ class WalkingModule(MotionModule):
             span = other_pose[:2, 3] - root.position
             weight = float(np.clip(1.0 - np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9), 0.0, 1.0))
         # the torso faces between the feet (turning steps turn it half a step at a time)
-        torso_yaw = blend_angle(_yaw(self.feet[root.side]), _yaw(other_pose), 0.5)
+        torso_yaw = blend_angle(yaw_of(self.feet[root.side]), yaw_of(other_pose), 0.5)
         legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
                                     other_pose, other_vel, support_weight=weight)
         for name, value in zip(self.robot.leg_joints, legs):
@@ -329,8 +323,9 @@ class WalkingModule(MotionModule):
         root, _ = self._root(self.plan.phase_at(self.t))
         task = self.kin.support_task(q, root.side)
         com_in_sole = task.com
-        if _imu_quaternion(sensors) is not None:
-            imu = matrix_from_quaternion(_imu_quaternion(sensors))
+        quaternion = _imu_quaternion(sensors)
+        if quaternion is not None:
+            imu = matrix_from_quaternion(quaternion)
             up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
             up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
             tilt = _rotation_between(up_chain, up_measured)
@@ -391,7 +386,7 @@ class WalkingModule(MotionModule):
         quaternion = _imu_quaternion(self._sensors)
         rotation = self._imu_torso_rotation(q, quaternion, chain)
         if rotation is not None:
-            root_yaw = _yaw(rotation) - _yaw(measured.torso_rotation)
+            root_yaw = yaw_of(rotation) - yaw_of(measured.torso_rotation)
             self.estimate[root] = pose_matrix(self.estimate[root][:3, 3], root_yaw)
         self.estimate[landed] = self.estimate[root] @ _flat(measured.swing_pose)
 
@@ -421,17 +416,11 @@ class WalkingModule(MotionModule):
         if self.t - self._done_at >= float(self.p['settle_time']):
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
-            # odometry carries the feet on: the next walk starts where this one left them
-            self.odom_feet = {side: self.estimate[side].copy() for side in ('left', 'right')}
             self.plan = None
 
 
-def _yaw(pose):
-    return math.atan2(pose[1, 0], pose[0, 0])
-
-
 def _footstep(side, pose):
-    return Footstep(side, float(pose[0, 3]), float(pose[1, 3]), _yaw(pose))
+    return Footstep(side, float(pose[0, 3]), float(pose[1, 3]), yaw_of(pose))
 
 
 def _imu_quaternion(sensors):
@@ -443,8 +432,7 @@ def _imu_quaternion(sensors):
 
 def _flat(pose):
     """A sole pose put flat on the ground: its yaw and x, y only."""
-    yaw = math.atan2(pose[1, 0], pose[0, 0])
-    return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw)
+    return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw_of(pose))
 
 
 def _rotation_between(a, b):

@@ -258,3 +258,13 @@ def matrix_from_quaternion(q):
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def yaw_of(pose):
+    """The heading (rad) of a rotation matrix or 4x4 pose: the angle of its x axis about z."""
+    return math.atan2(pose[1][0], pose[0][0])
+
+
+def wrap_angle(a):
+    """An angle (rad) brought into [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi

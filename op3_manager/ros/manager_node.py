@@ -27,7 +27,7 @@ from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
-from op3_manager.robot.kinematics import quaternion_from_matrix
+from op3_manager.robot.kinematics import inverse_transform, quaternion_from_matrix
 from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
@@ -269,7 +269,7 @@ class ManagerNode:
             self.tf.sendTransform([self._transform(stamp, world, self.frame_id, pose)])
         else:
             self.tf.sendTransform([self._transform(stamp, odom, self.frame_id, odom_pose),
-                                   self._transform(stamp, world, odom, pose @ np.linalg.inv(odom_pose))])
+                                   self._transform(stamp, world, odom, pose @ inverse_transform(odom_pose))])
         self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
         self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
         walker = self.controller.modules.get('walking_module')

@@ -7,7 +7,6 @@ its odometry. The navigator module runs the goal in the manager's loop; this ser
 goals and cancels to it and reports its progress (``navigator.status()``). Units: m, rad.
 """
 import math
-import threading
 
 import actionlib
 import numpy as np
@@ -17,7 +16,7 @@ from nav_msgs.msg import Odometry
 
 from op3_manager.modules.navigator import ACTIVE, NavigationGoal
 from op3_manager.msg import WalkToAction, WalkToFeedback, WalkToResult
-from op3_manager.robot.kinematics import inverse_transform, quaternion_from_matrix
+from op3_manager.robot.kinematics import inverse_transform, quaternion_from_matrix, wrap_angle
 
 RELATIVE_FRAME = 'base_footprint'
 
@@ -52,7 +51,6 @@ class NavigationInterface:
         self.available = self.navigator in node.controller.modules and self.walker in node.controller.modules
         self.odom_pub = node._publisher(cfg.get('odom_topic', '/odom'), Odometry)
         self._last_odom = None
-        self._lock = threading.Lock()
         if not self.available:
             return
         rospy.Subscriber(cfg.get('goal_topic', '/move_base_simple/goal'), PoseStamped, self._on_goal_topic)
@@ -129,7 +127,7 @@ class NavigationInterface:
                 gx, gy, gyaw = status['goal']
                 result.final_pose = Pose2D(x, y, yaw)
                 result.position_error = math.hypot(gx - x, gy - y)
-                result.yaw_error = (gyaw - yaw + math.pi) % (2.0 * math.pi) - math.pi
+                result.yaw_error = wrap_angle(gyaw - yaw)
         if result.success:
             self.server.set_succeeded(result)
         elif status is not None and status['state'] == 'preempted':
