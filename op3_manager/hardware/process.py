@@ -92,7 +92,9 @@ class ProcessWorld:
         return self._owner.latest()['imu']
 
     def ground_truth(self):
-        return self._owner.latest()['truth']
+        """The ground truth of the last finished cycle (the state at this cycle's start, the
+        instant the bulk read sampled); never waits for the cycle in flight."""
+        return self._owner.finished()['truth']
 
     def __getattr__(self, name):
         return lambda *args, **kwargs: self._owner.call(name, args, kwargs)
@@ -125,6 +127,10 @@ class HardwareProcess:
         self.latest()  # one cycle in flight at a time
         self._conn.send(('cycle', (writes, period)))
         self._pending = True
+
+    def finished(self):
+        """The reply of the last cycle already received (no wait)."""
+        return self._latest
 
     def latest(self):
         """The reply of the last cycle (waits for it if the cycle is still running)."""

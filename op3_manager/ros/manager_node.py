@@ -359,3 +359,5 @@ def main():
         raise
     rospy.on_shutdown(lambda: None)
     node.spin()
+    # the run's duration is over (or ROS shut down): end rospy's threads so the process exits
+    rospy.signal_shutdown('op3_manager finished')
