@@ -40,6 +40,8 @@ class BalanceJudge:
         self.max_sole_tilt = {}
         self.non_sole_contacts = set()
         self.in_contact = {'left': True, 'right': True}
+        self.lift_off = {'left': None, 'right': None}
+        self.contact_flickers = 0   # contact lost and regained sooner than min_airborne: not a step
         self.pending_landing = {}
         self.landings = {'left': [], 'right': []}
         self.walk_start = None
@@ -61,10 +63,14 @@ class BalanceJudge:
             force = truth['feet'][side]['normal_force']
             if self.in_contact[side] and force < self.p['contact_off']:
                 self.in_contact[side] = False
+                self.lift_off[side] = t
             elif not self.in_contact[side] and force > self.p['contact_on']:
                 self.in_contact[side] = True
-                if label == 'walk':
+                airborne = t - self.lift_off[side] if self.lift_off[side] is not None else np.inf
+                if label == 'walk' and airborne >= self.p.get('min_airborne', 0.0):
                     self.pending_landing[side] = t + self.p['landing_settle']
+                elif label == 'walk':
+                    self.contact_flickers += 1
             if side in self.pending_landing and t >= self.pending_landing[side]:
                 del self.pending_landing[side]
                 self.landings[side].append(soles[side][:2, 3].copy())
@@ -128,6 +134,7 @@ class BalanceJudge:
         errors = [l['error_m'] for l in landings if l['error_m'] is not None]
         out['max_landing_error_m'] = max(errors) if errors else None
         out['extra_touchdowns'] = sum(len(v) for v in self.landings.values()) - out['steps_taken']
+        out['contact_flickers'] = self.contact_flickers
         if planned_distance is not None:
             out['planned_distance_m'] = planned_distance
         verdicts = {

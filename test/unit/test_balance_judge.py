@@ -52,3 +52,20 @@ def test_a_zmp_outside_and_a_fall_are_caught(judge):
     assert out['zmp_worst_excursion_m'] > 0.1
     assert out['fell'] and out['non_sole_ground_contacts'] == ['head_tilt_link']
     assert not out['verdicts']['no_fall'] and not out['verdicts']['zmp_inside']
+
+
+def test_a_contact_flicker_is_not_a_landing(judge):
+    """A sole that loses contact for one cycle while lightly loaded in double support has not
+    stepped: it is counted apart and the next real landing still meets its own footstep."""
+    l0, r0 = pose(0.0, 0.05), pose(0.0, -0.05)
+    judge.record(0.000, snapshot(l0, r0, 15, 15, [0.0, 0.0]), 'walk')
+    judge.record(0.008, snapshot(l0, r0, 0.5, 30, [0.0, -0.05]), 'walk')   # flicker: one cycle off
+    judge.record(0.016, snapshot(l0, r0, 8, 22, [0.0, -0.03]), 'walk')
+    judge.record(0.100, snapshot(pose(0.03, 0.05), r0, 0, 30, [0.0, -0.05]), 'walk')   # left swings
+    judge.record(0.300, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')   # lands
+    judge.record(0.400, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')
+    out = judge.summary([('left', 0.06, 0.05)], 0.03)
+    assert out['contact_flickers'] == 1
+    assert out['extra_touchdowns'] == 0
+    assert out['steps_taken'] == 1
+    assert out['max_landing_error_m'] == pytest.approx(0.0, abs=1e-12)
