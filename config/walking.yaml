@@ -13,7 +13,7 @@ servo_gains:
   # position P/I/D gains (Dynamixel units) the motion modules ask of the leg servos; the OP3's
   # init file has P 800, I 0, D 0. With I 0 the legs sag under the body's weight (about
   # 19 N.m/rad of stiffness) and the swing foot lands off its footstep.
-  legs: {p: 800, i: 0, d: 0}
+  legs: {p: 1600, i: 0, d: 3000}
 posture:
   stand_duration: 3.0        # s, CoM from the squat to the walking height
   sit_duration: 3.0          # s, back down to the init pose's CoM
@@ -41,6 +41,7 @@ walking:
   swing_lead: 0.0            # s: the swing's horizontal motion ends this much before touch-down
   mpc_max_iter: 200          # proxsuite iterations (outer) per solve: a bound for the 8 ms cycle
   mpc_max_iter_inner: 50
+  landing_measure_at: 0.5    # odometry places a landed sole through the leg chain until this fraction of the double support
   footstep_feedback: planned   # the controller's feet: the plan's, or 'measured' (odometry's landings; see README)
   arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
   settle_time: 0.5           # s of standing after the last step before the walk reports done
@@ -60,6 +61,8 @@ planner:
   min_spacing: 0.085         # m, never closer (sideways, in the support foot's frame)
   max_distance: 3.0          # m, the farthest goal accepted
   no_go_margin: 0.005        # m: a move smaller than this is not stepped
+  step_shape: ellipsoid      # a step combining forward, sideways and turning stays inside the ellipsoid
+                             # of the three limits ('box': each to its own limit at once)
 navigation:
   # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
   position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)

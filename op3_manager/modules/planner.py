@@ -41,10 +41,15 @@ class StepLimits:
     min_spacing: float    # m, never closer than this (sole centre to sole centre, sideways)
     max_distance: float   # m, the farthest goal accepted
     no_go_margin: float   # m: a goal whose feet would land this close to... the current feet, other than at 0
+    step_shape: str = 'box'  # 'box': each motion to its own limit at once; 'ellipsoid': combined steps scaled down
 
     @classmethod
     def from_config(cls, cfg):
-        return cls(**{k: float(cfg[k]) for k in cls.__dataclass_fields__})
+        values = {k: float(cfg[k]) for k in cls.__dataclass_fields__ if k != 'step_shape'}
+        shape = str(cfg.get('step_shape', 'box'))
+        if shape not in ('box', 'ellipsoid'):
+            raise ValueError("planner step_shape must be 'box' or 'ellipsoid', not %r" % shape)
+        return cls(step_shape=shape, **values)
 
 
 def foot_beside(support, side, spacing):
@@ -139,8 +144,25 @@ def _limited_step(support, swing_now, target, side, limits):
     turn = min(max(turn, -limits.turn), limits.turn)
     if sign * turn < 0:  # the foot turns towards the support foot: keep it from crossing
         turn = max(turn, -limits.turn / 2.0) if sign > 0 else min(turn, limits.turn / 2.0)
+    if limits.step_shape == 'ellipsoid':
+        fx, lateral, turn = _within_ellipsoid(fx, lateral, turn, limits)
     fy = sign * lateral
     return Footstep(side, support.x + c * fx - s * fy, support.y + s * fx + c * fy, wrap_angle(support.yaw + turn))
+
+
+def _within_ellipsoid(fx, lateral, turn, limits):
+    """Scale a step that combines forward, sideways and turning motion into the ellipsoid whose
+    semi-axes are the single-motion limits (a step along one of them keeps its full limit), by
+    moving it towards standing beside the support foot. Lateral is the sole-centre distance
+    from the support foot (m); its part is its offset from the nominal spacing."""
+    offset = lateral - limits.foot_spacing
+    parts = np.array([fx / (limits.forward if fx >= 0.0 else limits.backward),
+                      offset / (limits.sideways if offset >= 0.0 else limits.foot_spacing - limits.min_spacing),
+                      turn / limits.turn])
+    norm = float(np.linalg.norm(parts))
+    if norm <= 1.0:
+        return fx, lateral, turn
+    return fx / norm, limits.foot_spacing + offset / norm, turn / norm
 
 
 def _at_goal(feet, gx, gy, gyaw, limits, tol=1e-6):

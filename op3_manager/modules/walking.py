@@ -363,10 +363,14 @@ class WalkingModule(MotionModule):
                                   self.t - phase.start, phase.duration, float(self.p.get('swing_lead', 0.0)))
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
         root, previous = self._root(phase)
+        if previous is not None and self.t - phase.start <= float(self.p['landing_measure_at']) * phase.duration + 1e-9:
+            # odometry re-measures the landed sole every cycle of the double support's first part:
+            # the value kept is from when both soles are down and loaded (at touch-down the sole
+            # still moves; late in the double support the root's heel lifts)
+            self._measured_landing(q, root.side, previous.swing_to.side)
         if self.touchdown is None or self.touchdown[0] is not phase:
             if previous is not None:
                 landed = previous.swing_to
-                self._measured_landing(q, root.side, landed.side)
                 if self.p.get('footstep_feedback', 'planned') == 'measured':
                     self.feet = {side: pose.copy() for side, pose in self.estimate.items()}
                 else:
@@ -376,8 +380,8 @@ class WalkingModule(MotionModule):
         return root, self.touchdown[1], np.zeros(4)
 
     def _measured_landing(self, q, root, landed):
-        """Odometry's feet at touch-down, from the encoders (which see the servos' deflection)
-        and the IMU: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
+        """Odometry's feet in double support (see landing_measure_at), from the
+        encoders (which see the servos' deflection) and the IMU: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
         yaw over that sole (a sole that turned on the ground, turned about its centre), then
         the landed sole through the leg chain from it, flat on the ground."""
         measured = self.kin.support_task(q, root)

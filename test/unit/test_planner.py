@@ -22,7 +22,14 @@ def check_plan(steps, goal):
         sign = 1.0 if step.side == 'left' else -1.0
         assert -LIMITS.backward - 1e-9 <= fx <= LIMITS.forward + 1e-9, i
         assert LIMITS.min_spacing - 1e-9 <= sign * fy <= LIMITS.foot_spacing + LIMITS.sideways + 1e-9, i  # no crossing
-        assert abs((step.yaw - support.yaw + math.pi) % (2 * math.pi) - math.pi) <= LIMITS.turn + 1e-9, i
+        turn = (step.yaw - support.yaw + math.pi) % (2 * math.pi) - math.pi
+        assert abs(turn) <= LIMITS.turn + 1e-9, i
+        if LIMITS.step_shape == 'ellipsoid':  # combined motions share the limits
+            offset = sign * fy - LIMITS.foot_spacing
+            parts = [fx / (LIMITS.forward if fx >= 0 else LIMITS.backward),
+                     offset / (LIMITS.sideways if offset >= 0 else LIMITS.foot_spacing - LIMITS.min_spacing),
+                     turn / LIMITS.turn]
+            assert np.linalg.norm(parts) <= 1.0 + 1e-9, i
         if i:
             assert step.side != steps[i - 1].side  # feet alternate
         feet[step.side] = step
@@ -36,7 +43,7 @@ def check_plan(steps, goal):
 
 
 @pytest.mark.parametrize('goal, at_most', [((1.0, 0.0, 0.0), 20), ((0.0, 0.3, 0.0), 24),
-                                           ((0.0, 0.0, math.pi / 2), 14), ((0.8, 0.4, math.pi / 2), 24),
+                                           ((0.0, 0.0, math.pi / 2), 20), ((0.8, 0.4, math.pi / 2), 32),
                                            ((-0.2, 0.0, 0.0), 8), ((0.3, -0.2, -0.6), 14)])
 def test_plans_reach_the_goal_within_the_limits(goal, at_most):
     steps = plan_to_goal(LEFT, RIGHT, goal, LIMITS)
@@ -51,3 +58,13 @@ def test_plans_reach_the_goal_within_the_limits(goal, at_most):
 def test_goals_it_cannot_plan_are_refused_with_a_reason(goal, reason):
     with pytest.raises(PlanningError, match=reason):
         plan_to_goal(LEFT, RIGHT, goal, LIMITS)
+
+
+def test_the_box_shape_lets_each_motion_reach_its_own_limit_at_once():
+    box = StepLimits(**dict(vars(LIMITS), step_shape='box'))
+    ellipsoid = StepLimits(**dict(vars(LIMITS), step_shape='ellipsoid'))
+    goal = (0.8, 0.4, math.pi / 2)
+    first_box = plan_to_goal(LEFT, RIGHT, goal, box)[0]
+    first_ellipsoid = plan_to_goal(LEFT, RIGHT, goal, ellipsoid)[0]
+    assert first_box.x == pytest.approx(box.forward) and first_box.yaw == pytest.approx(box.turn)
+    assert first_ellipsoid.x < first_box.x and first_ellipsoid.yaw < first_box.yaw
