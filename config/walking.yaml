@@ -6,13 +6,18 @@ kinematic_control:
   task_error_from: commanded # task error of the commanded joints; or measured
   max_joint_rate: 4.8        # rad/s: the XM430-W350's no-load speed
   deflection_compensation:
-    enabled: false           # add tau / k to each leg goal, tau the static torque of the robot weight (see README)
-    stiffness: 18.87         # N.m/rad: P 800 -> (800/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
-    joints: [hip_pitch, knee, ank_pitch]
+    enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see README)
+    stiffness: 37.74         # N.m/rad of the legs' P loop: P 1600 -> (1600/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
+    joints: [hip_roll, hip_pitch, knee, ank_pitch, ank_roll]
+    acceleration: true       # the ground's push is m (g + a), a the LIP's CoM acceleration (not the weight alone)
+    centre_of_pressure: true # in single support it pushes at the MPC's ZMP (not at the sole's centre)
+    swing_leg: false         # the swing leg's own weight (off: it made the steps land short)
 servo_gains:
-  # position P/I/D gains (Dynamixel units) the motion modules ask of the leg servos; the OP3's
-  # init file has P 800, I 0, D 0. With I 0 the legs sag under the body's weight (about
-  # 19 N.m/rad of stiffness) and the swing foot lands off its footstep.
+  # position P/I/D gains (Dynamixel units) the stand, walk and sit modules ask of the leg servos;
+  # the OP3's init file has P 800, I 0, D 0 (about 19 N.m/rad: the legs sag under the body's
+  # weight and the swing leg lags its cubic by some 70 ms). P 1600 doubles the stiffness, D 3000
+  # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see README, "landing accuracy").
+  # deflection_compensation's stiffness must follow p (test_walking_maths checks it).
   legs: {p: 1600, i: 0, d: 3000}
 posture:
   stand_duration: 3.0        # s, CoM from the squat to the walking height

@@ -61,6 +61,8 @@ class KinematicController:
         self.gravity = float(comp.get('gravity', 9.81))
         joints = comp.get('joints', ['hip_pitch', 'knee', 'ank_pitch'])
         self.compensate_swing = bool(comp.get('swing_leg', True))
+        self.use_acceleration = bool(comp.get('acceleration', False))  # the ground's push m a besides the weight
+        self.use_cop = bool(comp.get('centre_of_pressure', False))     # single support: the push at the ZMP
         self.compensated = np.array([any(n.endswith(j) for j in joints) for n in model.leg_joints], dtype=float)
         self.q_cmd = None
         self.last_task = None
@@ -71,7 +73,7 @@ class KinematicController:
         self.q_cmd = np.asarray(q_measured, dtype=float)[self.leg_index].copy()
 
     def step(self, q_measured, dt, support, support_pose, com_ref, com_vel, torso_yaw, other_pose_ref, other_vel,
-             torso_rotation=None, support_weight=1.0):
+             torso_rotation=None, support_weight=1.0, com_acc=None, zmp=None):
         """One cycle. support_pose: 4x4 world pose of the support sole; com_ref/com_vel: world
         (m, m/s); torso_yaw: world yaw of the upright torso (rad), or torso_rotation: its full
         world orientation (3x3); other_pose_ref: 4x4 world pose of the
@@ -101,24 +103,33 @@ class KinematicController:
         self.q_cmd = q_leg + dt * qdot
         goals = self.q_cmd.copy()
         if self.compensate:
-            goals += self.deflection(q_measured, support, support_weight)
+            acc = rot @ np.asarray(com_acc, dtype=float) if com_acc is not None and self.use_acceleration else None
+            cop = (sole_from_world @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:3] if zmp is not None and self.use_cop else None
+            goals += self.deflection(q_measured, support, support_weight, acc, cop)
         self.last_goals = goals
         return goals
 
-    def deflection(self, q_measured, support, support_weight=1.0):
+    def deflection(self, q_measured, support, support_weight=1.0, com_acc=None, cop=None):
         """How far (rad) each leg servo gives under load, to add to its goal so that the joint
-        ends where it was commanded: the static torque over the P loop's stiffness, on the joints
-        named in ``joints``. A leg on the ground carries its share of the weight as a vertical
-        force at its sole: tau = -J_sole^T F (J_sole the sole's position Jacobian from the torso),
-        which is right in double support too, where the CoM is not above either foot; in single
-        support the swing leg carries its own links' weight (from the CoM Jacobian of the tree
-        rooted at the support sole). support_weight: the share on ``support``."""
+        ends where it was commanded: the joint torque over the P loop's stiffness, on the joints
+        named in ``joints``. A leg on the ground carries its share of the ground's push
+        F = m g (plus m a with ``com_acc``) at its sole's centre, or in single support at ``cop``:
+        tau = -J_p^T F (J_p that point's position Jacobian from the torso), which is right in
+        double support too, where the CoM is not above either foot; in single support the swing
+        leg carries its own links' weight (from the CoM Jacobian of the tree rooted at the
+        support sole), if ``swing_leg``. support_weight: the share on ``support``; com_acc (support
+        sole axes, m/s^2): the CoM's acceleration, whose m a the ground adds to the weight; cop
+        (support sole frame, m): in single support, where the ground pushes (else the sole's centre)."""
         q = np.asarray(q_measured, dtype=float).copy()
         q[self.leg_index] = self.q_cmd
         frames = self.kin.frames(q)
         task = self.kin.support_task(q, support, frames)
-        up = task.torso_rotation.T[:, 2]  # the vertical, in torso axes (the support sole is flat)
+        sole_axes = task.torso_rotation.T  # support sole axes -> torso axes (the support sole is flat)
+        up = sole_axes[:, 2]               # the vertical, in torso axes
         weight = self.kin.total_mass * self.gravity
+        force = weight * up
+        if com_acc is not None:
+            force = force + self.kin.total_mass * (sole_axes @ com_acc)
         torque = np.zeros(12)
         other = 'right' if support == 'left' else 'left'
         for side, share in ((support, support_weight), (other, 1.0 - support_weight)):
@@ -127,8 +138,12 @@ class KinematicController:
             cols = slice(0, 6) if side == 'left' else slice(6, 12)
             links = self.kin.leg_links[side]
             axes = (frames[links, :3, :3] @ self.kin.axis[links, :, None])[:, :, 0]
-            lever = frames[self.kin.sole_index[side], :3, 3] - frames[links, :3, 3]
-            torque[cols] = -np.cross(axes, lever) @ (share * weight * up)
+            sole = frames[self.kin.sole_index[side]]
+            point = sole[:3, 3]
+            if cop is not None and side == support and share >= 1.0 - 1e-6:
+                point = point + sole[:3, :3] @ cop
+            lever = point - frames[links, :3, 3]
+            torque[cols] = -np.cross(axes, lever) @ (share * force)
         if support_weight >= 1.0 - 1e-6 and self.compensate_swing:
             swing_cols = slice(6, 12) if support == 'left' else slice(0, 6)
             torque[swing_cols] = weight * task.com_jacobian[2][swing_cols]

@@ -304,8 +304,10 @@ class WalkingModule(MotionModule):
             weight = float(np.clip(1.0 - np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9), 0.0, 1.0))
         # the torso faces between the feet (turning steps turn it half a step at a time)
         torso_yaw = blend_angle(yaw_of(self.feet[root.side]), yaw_of(other_pose), 0.5)
+        # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
+        com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
         legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
-                                    other_pose, other_vel, support_weight=weight)
+                                    other_pose, other_vel, support_weight=weight, com_acc=com_acc, zmp=zmp)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
         self._swing_arms()

@@ -132,3 +132,14 @@ def test_swing_pose_from_lift_off_to_touch_down():
     assert np.allclose(pos, [0.06, 0.05, 0.0, 0.2]) and np.allclose(vel, 0.0)
     pos, _ = swing_pose(start, target, 0.032, 0.2, 0.4)
     assert pos[2] == pytest.approx(0.032)
+
+
+def test_the_deflection_stiffness_follows_the_leg_servos_p_gain():
+    """deflection_compensation's stiffness is the XM430 position loop's at the legs' P gain:
+    torque per radian = (P / divisor) PWM per tick / full-scale PWM * stall torque / rad per tick."""
+    walking = cfg.load_yaml('walking.yaml')
+    device = cfg.load_yaml('xm430_w350.yaml')
+    p = walking['servo_gains']['legs']['p']
+    per_tick = p / device['firmware']['p_gain_divisor'] / device['motor']['pwm_full_scale'] * device['motor']['stall_torque']
+    stiffness = per_tick / device['units']['rad_per_tick']
+    assert walking['kinematic_control']['deflection_compensation']['stiffness'] == pytest.approx(stiffness, rel=5e-3)
