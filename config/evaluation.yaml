@@ -3,8 +3,8 @@ evaluation:
   contact_on: 5.0            # N of normal force above which a sole is in contact
   contact_off: 1.0           # N below which it has lifted off
   landing_settle: 0.05       # s after touchdown at which the landing position is taken
-  min_airborne: 0.1          # s off the ground before a touchdown counts as a landing (shorter: a
-                             # lightly loaded sole's contact flickering in double support, counted apart)
+  min_step_height: 0.005     # m the sole must rise off the ground for its touchdown to count as a landing
+                             # (a lightly loaded sole's contact also flickers in double support: counted apart)
   zmp_tolerance: 0.005       # m outside the support polygon still counted as inside
   zmp_inside_ratio: 0.98     # fraction of samples that must be inside
   max_tilt_deg: 20.0         # torso tilt never above this

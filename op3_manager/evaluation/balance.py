@@ -40,8 +40,8 @@ class BalanceJudge:
         self.max_sole_tilt = {}
         self.non_sole_contacts = set()
         self.in_contact = {'left': True, 'right': True}
-        self.lift_off = {'left': None, 'right': None}
-        self.contact_flickers = 0   # contact lost and regained sooner than min_airborne: not a step
+        self.peak_height = {'left': 0.0, 'right': 0.0}   # the sole's highest since it lost contact
+        self.contact_flickers = 0   # contact lost and regained without the sole rising: not a step
         self.pending_landing = {}
         self.landings = {'left': [], 'right': []}
         self.walk_start = None
@@ -63,14 +63,15 @@ class BalanceJudge:
             force = truth['feet'][side]['normal_force']
             if self.in_contact[side] and force < self.p['contact_off']:
                 self.in_contact[side] = False
-                self.lift_off[side] = t
+                self.peak_height[side] = soles[side][2, 3]
             elif not self.in_contact[side] and force > self.p['contact_on']:
                 self.in_contact[side] = True
-                airborne = t - self.lift_off[side] if self.lift_off[side] is not None else np.inf
-                if label == 'walk' and airborne >= self.p.get('min_airborne', 0.0):
+                if label == 'walk' and self.peak_height[side] >= self.p['min_step_height']:
                     self.pending_landing[side] = t + self.p['landing_settle']
                 elif label == 'walk':
                     self.contact_flickers += 1
+            elif not self.in_contact[side]:
+                self.peak_height[side] = max(self.peak_height[side], soles[side][2, 3])
             if side in self.pending_landing and t >= self.pending_landing[side]:
                 del self.pending_landing[side]
                 self.landings[side].append(soles[side][:2, 3].copy())

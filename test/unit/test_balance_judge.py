@@ -8,9 +8,9 @@ from op3_manager.evaluation.balance import BalanceJudge
 SOLE = (0.127, 0.080)
 
 
-def pose(x, y, tilt=0.0):
+def pose(x, y, tilt=0.0, z=0.0):
     m = np.eye(4)
-    m[0, 3], m[1, 3] = x, y
+    m[0, 3], m[1, 3], m[2, 3] = x, y, z
     c, s = np.cos(tilt), np.sin(tilt)
     m[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
     return m
@@ -32,7 +32,7 @@ def judge():
 def test_a_clean_step_is_judged_good(judge):
     l0, r0 = pose(0.0, 0.05), pose(0.0, -0.05)
     judge.record(0.0, snapshot(l0, r0, 15, 15, [0.0, 0.0]), 'walk')
-    judge.record(0.1, snapshot(pose(0.03, 0.05), r0, 0, 30, [0.0, -0.05]), 'walk')   # left swings
+    judge.record(0.1, snapshot(pose(0.03, 0.05, z=0.03), r0, 0, 30, [0.0, -0.05]), 'walk')   # left swings
     judge.record(0.2, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')   # lands
     judge.record(0.3, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')
     out = judge.summary([('left', 0.06, 0.05)], 0.03)
@@ -55,13 +55,14 @@ def test_a_zmp_outside_and_a_fall_are_caught(judge):
 
 
 def test_a_contact_flicker_is_not_a_landing(judge):
-    """A sole that loses contact for one cycle while lightly loaded in double support has not
-    stepped: it is counted apart and the next real landing still meets its own footstep."""
+    """A sole that loses contact while lightly loaded in double support, without rising off the
+    ground, has not stepped: it is counted apart and the next real landing still meets its own
+    footstep."""
     l0, r0 = pose(0.0, 0.05), pose(0.0, -0.05)
     judge.record(0.000, snapshot(l0, r0, 15, 15, [0.0, 0.0]), 'walk')
     judge.record(0.008, snapshot(l0, r0, 0.5, 30, [0.0, -0.05]), 'walk')   # flicker: one cycle off
     judge.record(0.016, snapshot(l0, r0, 8, 22, [0.0, -0.03]), 'walk')
-    judge.record(0.100, snapshot(pose(0.03, 0.05), r0, 0, 30, [0.0, -0.05]), 'walk')   # left swings
+    judge.record(0.100, snapshot(pose(0.03, 0.05, z=0.03), r0, 0, 30, [0.0, -0.05]), 'walk')   # left swings
     judge.record(0.300, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')   # lands
     judge.record(0.400, snapshot(pose(0.06, 0.05), r0, 20, 10, [0.03, 0.0]), 'walk')
     out = judge.summary([('left', 0.06, 0.05)], 0.03)
