@@ -123,8 +123,7 @@ class KinematicController:
         q = np.asarray(q_measured, dtype=float).copy()
         q[self.leg_index] = self.q_cmd
         frames = self.kin.frames(q)
-        task = self.kin.support_task(q, support, frames)
-        sole_axes = task.torso_rotation.T  # support sole axes -> torso axes (the support sole is flat)
+        sole_axes = frames[self.kin.sole_index[support], :3, :3]  # support sole axes -> torso axes (the sole is flat)
         up = sole_axes[:, 2]               # the vertical, in torso axes
         weight = self.kin.total_mass * self.gravity
         force = weight * up
@@ -146,6 +145,6 @@ class KinematicController:
             torque[cols] = -np.cross(axes, lever) @ (share * force)
         if support_weight >= 1.0 - 1e-6 and self.compensate_swing:
             swing_cols = slice(6, 12) if support == 'left' else slice(0, 6)
-            torque[swing_cols] = weight * task.com_jacobian[2][swing_cols]
+            torque[swing_cols] = weight * self.kin.support_task(q, support, frames).com_jacobian[2][swing_cols]
         return self.compensated * torque / self.stiffness
 
