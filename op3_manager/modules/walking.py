@@ -365,12 +365,14 @@ class WalkingModule(MotionModule):
                                   self.t - phase.start, phase.duration, float(self.p.get('swing_lead', 0.0)))
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
         root, previous = self._root(phase)
-        if previous is not None and self.t - phase.start <= float(self.p['landing_measure_at']) * phase.duration + 1e-9:
-            # odometry re-measures the landed sole every cycle of the double support's first part:
-            # the value kept is from when both soles are down and loaded (at touch-down the sole
-            # still moves; late in the double support the root's heel lifts)
+        first_cycle = self.touchdown is None or self.touchdown[0] is not phase
+        since = self.t - phase.start - float(self.p['landing_measure_at']) * phase.duration
+        if previous is not None and (first_cycle or -1e-9 <= since < self.control_cycle - 1e-9):
+            # odometry measures the landed sole at touch-down and again once both soles are
+            # down and loaded (at touch-down the sole still moves; late in the double support the
+            # root's heel lifts): the second value is kept
             self._measured_landing(q, root.side, previous.swing_to.side)
-        if self.touchdown is None or self.touchdown[0] is not phase:
+        if first_cycle:
             if previous is not None:
                 landed = previous.swing_to
                 if self.p.get('footstep_feedback', 'planned') == 'measured':
