@@ -10,10 +10,14 @@ odometry's final stance against the truth (reported; under 5 cm with ~odometry_l
 ~mode 'cancel_and_invalid': invalid goals are refused with their reason on the action result
 and on /robotis/status while the robot stays balanced and the manager keeps cycling; a cancel
 mid-walk stops within one step with the feet together.
+~mode 'interfaces': a goal on /move_base_simple/goal (rviz's "2D Nav Goal") walks the sitting
+robot there; ``rosrun op3_manager walk_to X Y YAW_DEG --relative --sit`` walks, prints its
+progress, exits 0 and leaves the robot sitting (sit_at_end); both judged on the physics.
 Targets a run misses are reported as skips saying NOT MET with the figures.
 """
 import json
 import math
+import subprocess
 import time
 import unittest
 
@@ -24,7 +28,7 @@ from geometry_msgs.msg import PoseArray, PoseStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from op3_manager.msg import StatusMsg, WalkToAction, WalkToGoal
+from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToGoal
 from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
@@ -195,9 +199,59 @@ class NavigationRefusalsAndCancel(NavigationBase):
         self.assertFalse(json.loads(self.balance.last().data)['fell'])
 
 
+class NavigationInterfaces(NavigationBase):
+    """The goal topic and the command-line helper, on the same manager (the robot sits first)."""
+
+    def _end_pose(self, start):
+        time.sleep(1.0)
+        end, _ = stance(self.soles.last())
+        return relative(start, end)
+
+    def test_a_move_base_simple_goal_walks_there(self):
+        publisher = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1)
+        deadline = time.monotonic() + 30.0
+        while publisher.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        start, _ = stance(self.soles.last())
+        first = self.status.count()
+        pose = PoseStamped()
+        pose.header.frame_id = 'odom'       # odom was fixed where the feet stood at start-up
+        pose.pose.position.x, pose.pose.orientation.w = 0.12, 1.0
+        publisher.publish(pose)
+        done = self.status.wait_for_text(StatusMsg.STATUS_INFO, 'succeeded', self.timeout, first)
+        self.assertIsNotNone(done, 'the goal from /move_base_simple/goal did not succeed')
+        rel = self._end_pose(start)
+        print('move_base_simple/goal: true end (%.3f, %.3f, %.2f deg) for (0.120, 0, 0)'
+              % (rel[0], rel[1], math.degrees(rel[2])))
+        self.assertLess(math.hypot(rel[0] - 0.12, rel[1]), 0.03)
+        self.assertFalse(json.loads(self.balance.last().data)['fell'])
+
+    def test_b_walk_to_command_line_sits_at_the_end(self):
+        modules = Collector('/robotis/present_joint_ctrl_modules', JointCtrlModule)
+        start, _ = stance(self.soles.last())
+        run = subprocess.run(['rosrun', 'op3_manager', 'walk_to', '0.1', '0', '0', '--relative', '--sit'],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=self.timeout)
+        print(run.stdout)
+        self.assertEqual(run.returncode, 0, run.stdout)
+        self.assertIn('walk_to: reached', run.stdout)
+        self.assertIn('steps', run.stdout.splitlines()[0])   # progress printed while walking
+        rel = self._end_pose(start)
+        self.assertLess(math.hypot(rel[0] - 0.1, rel[1]), 0.03)
+        # sat down: the sit module owns the legs and the torso is down in the init squat
+        self.assertTrue(modules.wait_count(1, 10.0))
+        owners = dict(zip(modules.last().joint_name, modules.last().module_name))
+        self.assertEqual(owners['l_knee'], 'sit_module')
+        verdicts = json.loads(self.balance.last().data)
+        self.assertFalse(verdicts['fell'])
+        self.assertLess(self.soles.last().poses[0].position.z, 0.01)
+
+
 if __name__ == '__main__':
     rospy.init_node('test_navigation')
-    if rospy.get_param('~mode', 'goal') == 'goal':
+    mode = rospy.get_param('~mode', 'goal')
+    if mode == 'goal':
         run_rostest_case('op3_manager', 'navigation_goal', NavigationGoal)
+    elif mode == 'interfaces':
+        run_rostest_case('op3_manager', 'navigation_interfaces', NavigationInterfaces)
     else:
         run_rostest_case('op3_manager', 'navigation_refusals', NavigationRefusalsAndCancel)
