@@ -36,7 +36,7 @@ ros:
   imu_frame_id: imu_link
   world_frame_id: world
   odom_frame_id: odom
-  ground_truth_every: 2      # cycles between ground-truth, walking-reference and tf messages (62.5 Hz)
+  ground_truth_every: 2      # cycles between odometry, ground-truth, walking-reference and tf messages (62.5 Hz)
   markers_every: 5           # ground-truth publications between MarkerArray messages (12.5 Hz)
   navigation:
     action: /op3/walk_to       # op3_manager/WalkTo

@@ -238,7 +238,9 @@ class ManagerNode:
         truth = self.hardware.world.ground_truth()
         if truth is not None:
             self.judge.record(manager.now, truth, self.activity())
-            if manager.cycle_index % self.truth_every == 0:
+        if manager.cycle_index % self.truth_every == 0:
+            self._publish_odometry(stamp, truth)
+            if truth is not None:
                 self._publish_truth(stamp, truth)
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
@@ -253,23 +255,34 @@ class ManagerNode:
         t.transform.rotation = Quaternion(*quaternion_from_matrix(pose))
         return t
 
-    def _publish_truth(self, stamp, truth):
-        """Ground truth, odometry and the walking references. tf: odom -> body_link from the
-        walking module's odometry; world -> odom from the ground truth (what a perfect
-        localization would publish: the odometry's drift), so that rviz in ``world`` shows the
-        true pose and in ``odom`` the estimated one."""
+    def _publish_odometry(self, stamp, truth):
+        """/odom and tf. odom -> body_link from the walking module's odometry (the encoders and
+        the IMU: what the real robot has); world -> odom from the ground truth when there is
+        one (what a perfect localization would publish: the odometry's drift), so that rviz in
+        ``world`` shows the true pose and in ``odom`` the estimated one. Without a walking
+        module, world -> body_link from the ground truth."""
         world = self.ros_cfg['world_frame_id']
         odom = self.ros_cfg['odom_frame_id']
-        pose = truth['torso_pose']
         c = self.controller
         q = np.array([c.dxls[n].present_position for n in c.joint_names])
         imu = None if self.manager.imu is None else self.manager.imu['orientation']
         odom_pose = self.navigation.odometry(stamp, q, imu)
-        if odom_pose is None:
-            self.tf.sendTransform([self._transform(stamp, world, self.frame_id, pose)])
-        else:
-            self.tf.sendTransform([self._transform(stamp, odom, self.frame_id, odom_pose),
-                                   self._transform(stamp, world, odom, pose @ inverse_transform(odom_pose))])
+        transforms = []
+        if odom_pose is not None:
+            transforms.append(self._transform(stamp, odom, self.frame_id, odom_pose))
+        if truth is not None:
+            pose = truth['torso_pose']
+            transforms.append(self._transform(stamp, world, self.frame_id, pose) if odom_pose is None else
+                              self._transform(stamp, world, odom, pose @ inverse_transform(odom_pose)))
+        if transforms:
+            self.tf.sendTransform(transforms)
+
+    def _publish_truth(self, stamp, truth):
+        """Ground truth and the walking references (frames: world for the truth, odom for the
+        plan and the references)."""
+        world = self.ros_cfg['world_frame_id']
+        odom = self.ros_cfg['odom_frame_id']
+        pose = truth['torso_pose']
         self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
         self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
         walker = self.controller.modules.get('walking_module')
