@@ -12,6 +12,10 @@ kinematic_control:
     acceleration: true       # the ground's push is m (g + a), a the LIP's CoM acceleration (not the weight alone)
     centre_of_pressure: true # in single support it pushes at the MPC's ZMP (not at the sole's centre)
     swing_leg: false         # the swing leg's own weight (off: it made the steps land short)
+  velocity_lead:
+    time: 0.03               # s: the swing leg's goals lead by time x qdot (a P-D servo follows a ramp behind
+                             # by about its damping over its stiffness, 0.044 s at P 1600 / D 3000); 0 = off
+    swing_only: true         # only the swing leg in single support (the stance leg moves slowly)
 servo_gains:
   # position P/I/D gains (Dynamixel units) the stand, walk and sit modules ask of the leg servos;
   # the OP3's init file has P 800, I 0, D 0 (about 19 N.m/rad: the legs sag under the body's

@@ -64,6 +64,9 @@ class KinematicController:
         self.use_acceleration = bool(comp.get('acceleration', False))  # the ground's push m a besides the weight
         self.use_cop = bool(comp.get('centre_of_pressure', False))     # single support: the push at the ZMP
         self.compensated = np.array([any(n.endswith(j) for j in joints) for n in model.leg_joints], dtype=float)
+        lead = params.get('velocity_lead', {}) or {}
+        self.lead_time = float(lead.get('time', 0.0))   # s: a P-D servo follows a ramp this far behind
+        self.lead_swing_only = bool(lead.get('swing_only', True))
         self.q_cmd = None
         self.last_task = None
         self.last_error = np.zeros(12)
@@ -106,6 +109,13 @@ class KinematicController:
             acc = rot @ np.asarray(com_acc, dtype=float) if com_acc is not None and self.use_acceleration else None
             cop = (sole_from_world @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:3] if zmp is not None and self.use_cop else None
             goals += self.deflection(q_measured, support, support_weight, acc, cop)
+        if self.lead_time > 0.0:  # the servos' lag on a moving goal, led by as much
+            lead = self.lead_time * qdot
+            if self.lead_swing_only and support_weight >= 1.0 - 1e-6:
+                lead[slice(0, 6) if support == 'left' else slice(6, 12)] = 0.0
+            elif self.lead_swing_only:
+                lead[:] = 0.0
+            goals += lead
         self.last_goals = goals
         return goals
 
