@@ -34,7 +34,8 @@ class BalanceJudge:
         self.p = dict(params)
         self.samples = 0
         self.zmp_inside = 0
-        self.zmp_worst = -np.inf
+        self.zmp_worst = -np.inf   # over the samples with a ZMP and a sole in contact
+        self.samples_without_zmp = 0  # no ZMP or no sole in contact: counted as outside
         self.max_tilt = 0.0
         self.min_height_standing = np.inf
         self.max_sole_tilt = {}
@@ -89,7 +90,10 @@ class BalanceJudge:
             distance = np.inf
         else:
             distance = signed_distance(support_polygon(contact, self.sole_size), zmp)
-        self.zmp_worst = max(self.zmp_worst, distance)
+        if np.isfinite(distance):
+            self.zmp_worst = max(self.zmp_worst, distance)
+        else:
+            self.samples_without_zmp += 1
         if distance <= self.p['zmp_tolerance']:
             self.zmp_inside += 1
 
@@ -110,6 +114,7 @@ class BalanceJudge:
             'samples': self.samples,
             'zmp_inside_ratio': self.zmp_inside / self.samples if self.samples else 0.0,
             'zmp_worst_excursion_m': float(max(self.zmp_worst, 0.0)) if np.isfinite(self.zmp_worst) else None,
+            'samples_without_zmp': self.samples_without_zmp,
             'max_torso_tilt_deg': self.max_tilt,
             'min_torso_height_standing_m': None if not np.isfinite(self.min_height_standing) else float(self.min_height_standing),
             'max_sole_tilt_in_contact_deg': dict(self.max_sole_tilt),

@@ -16,9 +16,11 @@ def text_summary(summary):
         % ('yes' if b['fell'] else 'no', b['max_torso_tilt_deg'],
            'n/a' if b['min_torso_height_standing_m'] is None else '%.3f' % b['min_torso_height_standing_m'],
            ', '.join(b['non_sole_ground_contacts']) or 'none'),
-        'measured ZMP inside the support polygon (5 mm tolerance): %.1f %% of %d samples; worst excursion %s m'
+        'measured ZMP inside the support polygon (5 mm tolerance): %.1f %% of %d samples; worst excursion %s m; '
+        '%d samples without a ZMP (no sole loaded, counted as outside)'
         % (100 * b['zmp_inside_ratio'], b['samples'],
-           'n/a' if b['zmp_worst_excursion_m'] is None else '%.4f' % b['zmp_worst_excursion_m']),
+           'n/a' if b['zmp_worst_excursion_m'] is None else '%.4f' % b['zmp_worst_excursion_m'],
+           b.get('samples_without_zmp', 0)),
         'foot landings: max error %s m against the plan'
         % ('n/a' if b.get('max_landing_error_m') is None else '%.4f' % b['max_landing_error_m']),
         'cycle: period %.3f ms mean; compute p50 %.2f ms, p99 %.2f ms; bus %.2f ms; overruns %d'

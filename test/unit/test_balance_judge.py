@@ -70,3 +70,14 @@ def test_a_contact_flicker_is_not_a_landing(judge):
     assert out['extra_touchdowns'] == 0
     assert out['steps_taken'] == 1
     assert out['max_landing_error_m'] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_sample_without_contact_is_outside_but_leaves_the_worst_excursion_measurable(judge):
+    l0, r0 = pose(0.0, 0.05), pose(0.0, -0.05)
+    judge.record(0.0, snapshot(l0, r0, 0, 0, None), 'wait')             # before the first physics step
+    judge.record(0.1, snapshot(l0, r0, 15, 15, [0.0, 0.0]), 'walk')
+    judge.record(0.2, snapshot(l0, r0, 15, 15, [0.0, 0.10]), 'walk')    # 1 cm beyond the left sole's edge
+    out = judge.summary([], None)
+    assert out['samples_without_zmp'] == 1
+    assert out['zmp_inside_ratio'] == pytest.approx(1 / 3)
+    assert out['zmp_worst_excursion_m'] == pytest.approx(0.01, abs=1e-9)
