@@ -11,7 +11,10 @@ the bus's two-cycle pipeline, the measured variants fail: a measured base drops 
 error that holds the robot up against gravity, and a measured error closes a 60 1/s loop
 around 30-50 ms of servo and bus lag, which oscillates (see README, "kinematic control").
 World references are turned into the support sole's frame with the support foot's planned
-world pose. Units: metres, radians, seconds.
+world pose. On top of the integrated command the goals get two feed-forwards: the servos' give
+under the ground's push (``deflection_compensation``) and a lead of the swing leg's motion by
+the servo loop's lag (``velocity_lead``); see README, "Landing accuracy". Units: metres,
+radians, seconds.
 """
 import numpy as np
 
@@ -66,6 +69,8 @@ class KinematicController:
         self.compensated = np.array([any(n.endswith(j) for j in joints) for n in model.leg_joints], dtype=float)
         lead = params.get('velocity_lead', {}) or {}
         self.lead_time = float(lead.get('time', 0.0))   # s: a P-D servo follows a ramp this far behind
+        if not self.lead_time >= 0.0:
+            raise ValueError('velocity_lead time must be >= 0 s, not %r' % self.lead_time)
         self.lead_swing_only = bool(lead.get('swing_only', True))
         self.q_cmd = None
         self.last_task = None
@@ -110,14 +115,19 @@ class KinematicController:
             cop = (sole_from_world @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:3] if zmp is not None and self.use_cop else None
             goals += self.deflection(q_measured, support, support_weight, acc, cop)
         if self.lead_time > 0.0:  # the servos' lag on a moving goal, led by as much
-            lead = self.lead_time * qdot
-            if self.lead_swing_only and support_weight >= 1.0 - 1e-6:
-                lead[slice(0, 6) if support == 'left' else slice(6, 12)] = 0.0
-            elif self.lead_swing_only:
-                lead[:] = 0.0
-            goals += lead
+            goals += self.lead_time * self._lead_mask(support, support_weight) * qdot
         self.last_goals = goals
         return goals
+
+    def _lead_mask(self, support, support_weight):
+        """Which leg joints the velocity lead acts on: all, or with ``swing_only`` the swing
+        leg's in single support and none in double support."""
+        mask = np.ones(12)
+        if self.lead_swing_only:
+            mask[:] = 0.0
+            if support_weight >= 1.0 - 1e-6:
+                mask[slice(6, 12) if support == 'left' else slice(0, 6)] = 1.0
+        return mask
 
     def deflection(self, q_measured, support, support_weight=1.0, com_acc=None, cop=None):
         """How far (rad) each leg servo gives under load, to add to its goal so that the joint
