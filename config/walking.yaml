@@ -75,5 +75,5 @@ planner:
 navigation:
   # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
   position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)
-  yaw_tolerance_deg: 2.5
+  yaw_tolerance_deg: 1.0    # a side walk can end 1.9 deg turned: one short turn in place corrects it
   max_corrections: 2         # short correcting walks when the stance is beyond the tolerances
