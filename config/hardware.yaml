@@ -39,6 +39,9 @@ hardware:
       silent_joints: []         # joints that never answer
       overloaded_joints: []     # joints that report an overload error
       seed: 7
+  process:
+    nice: 5                   # the hardware process's niceness in real-time mode (manager.hardware_process): the
+                              # manager's loop gets the CPU first when it wakes at its deadline (lockstep: 0)
   world:
     gui: false
     physics_dt: 0.001           # s, 1 kHz; the servo loops run at this rate

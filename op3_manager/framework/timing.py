@@ -3,12 +3,21 @@ per module, bus time, overruns and skipped cycles. Seconds in, figures out (mill
 import numpy as np
 
 
+def _percentile(ordered, q):
+    """numpy's default (linear) percentile q (0-100) of an ascending array, without its
+    per-call overhead: the once-a-second diagnostics take ~20 of these inside the loop."""
+    position = q / 100.0 * (ordered.size - 1)
+    low = int(position)
+    high = min(low + 1, ordered.size - 1)
+    return float(ordered[low] + (ordered[high] - ordered[low]) * (position - low))
+
+
 def _figures_ms(values):
     if len(values) == 0:
         return {'mean': 0.0, 'min': 0.0, 'max': 0.0, 'p50': 0.0, 'p99': 0.0, 'n': 0}
-    a = np.asarray(values) * 1e3
-    return {'mean': float(a.mean()), 'min': float(a.min()), 'max': float(a.max()),
-            'p50': float(np.percentile(a, 50)), 'p99': float(np.percentile(a, 99)), 'n': int(a.size)}
+    a = np.sort(np.asarray(values, dtype=float)) * 1e3
+    return {'mean': float(a.mean()), 'min': float(a[0]), 'max': float(a[-1]),
+            'p50': _percentile(a, 50), 'p99': _percentile(a, 99), 'n': int(a.size)}
 
 
 class TimingStats:

@@ -19,8 +19,12 @@ from op3_manager.hardware.units import Units
 
 
 def _serve(conn, model_config, hw_cfg, backend, initial_q):
+    import os
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the manager decides when this process ends
+    # the simulator stands in for servos that on the robot compute on their own: it must not
+    # take the CPU from the manager's loop when that wakes up at its deadline
+    os.nice(int(hw_cfg.get('process', {}).get('nice', 0)))
     from op3_manager.hardware.factory import build_hardware
     from op3_manager.robot.model import RobotModel
     model = RobotModel.load(model_config)

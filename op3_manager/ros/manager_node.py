@@ -6,6 +6,7 @@ duration (s of manager time; 0 = until shutdown), summary_file (JSON written at 
 Stamps are the manager's time: simulated time in lockstep (published on /clock); in real-time
 mode the wall-clock time at which the cycle woke up (so stamps show the loop's own jitter).
 """
+import gc
 import json
 import math
 import os
@@ -58,6 +59,9 @@ class ManagerNode:
         self.model = RobotModel.load(robot_cfg)
         hw_cfg['world']['gui'] = bool(private('gui', hw_cfg['world'].get('gui', False)))
         if self.manager_cfg.get('hardware_process', True):
+            if not self.manager_cfg.get('realtime', False):
+                # lockstep: the manager waits for the physics anyway; no reason to slow it down
+                hw_cfg.setdefault('process', {})['nice'] = 0
             self.hardware = build_hardware_process(self.model, hw_cfg)
         else:
             self.hardware = build_hardware(self.model, hw_cfg)
@@ -371,6 +375,9 @@ def main():
         rospy.logfatal('op3_manager cannot start: %s' % exc)
         raise
     rospy.on_shutdown(lambda: None)
+    # what start-up built lives as long as the node: out of the garbage collector's way, so that
+    # a full collection inside the loop walks only what the cycles allocate
+    gc.freeze()
     node.spin()
     # the run's duration is over (or ROS shut down): end rospy's threads so the process exits
     rospy.signal_shutdown('op3_manager finished')

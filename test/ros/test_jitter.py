@@ -4,10 +4,11 @@
 Each stamp is the wall time at which a cycle woke up; the period error is |consecutive stamp
 difference - 8 ms|. Prints p50 / p99 / max. The median period error and the absence of catch-up bursts are asserted (the mean period is
 printed: on a machine that stalls, the overrun policy lengthens it). The p99
-bound (1 ms) is asserted when this machine can meet it at all: an idle loop with the same clock
-policy is measured right after, and if *its* p99 is already over the bound (a virtual machine
-that stalls its vCPU), the check is reported as skipped with both figures (the results file
-records the skip, so the closing line counts it), never as passed.
+bound (1 ms) is asserted when the manager meets it, or when this machine could: an idle loop
+with the same clock policy is measured right after, and if the manager misses the bound while
+*that loop's* p99 is over it too (a virtual machine that stalls its vCPU), the check is reported
+as skipped with both figures (the results file records the skip, so the closing line counts
+it), never as passed.
 """
 import time
 import unittest
@@ -54,7 +55,7 @@ class Jitter(unittest.TestCase):
 
     def test_p99_period_error(self):
         idle_p99 = np.percentile(self.idle, 99)
-        if idle_p99 >= P99_LIMIT_S:
+        if np.percentile(self.error, 99) >= P99_LIMIT_S and idle_p99 >= P99_LIMIT_S:
             self.skipTest('this machine stalls an idle loop by %.2f ms at p99 (the manager: %.2f ms): the 1 ms bound '
                           'cannot be judged here' % (idle_p99 * 1e3, np.percentile(self.error, 99) * 1e3))
         self.assertLess(np.percentile(self.error, 99), P99_LIMIT_S)

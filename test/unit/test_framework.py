@@ -254,3 +254,16 @@ def test_realtime_clock_overrun_resets_the_deadline():
     assert late.overrun and late.skipped >= 2
     after = clock.wait()  # the next deadline is now + 3 ms, then on the 8 ms grid again
     assert not after.overrun
+
+
+def test_timing_figures_match_numpys_percentiles():
+    from op3_manager.framework.timing import _figures_ms
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 7, 125, 1001):
+        values = rng.random(n) * 0.01
+        figures = _figures_ms(list(values))
+        ms = values * 1e3
+        assert figures['p50'] == pytest.approx(np.percentile(ms, 50), abs=1e-12)
+        assert figures['p99'] == pytest.approx(np.percentile(ms, 99), abs=1e-12)
+        assert (figures['min'], figures['max'], figures['n']) == (ms.min(), ms.max(), n)
+        assert figures['mean'] == pytest.approx(ms.mean(), abs=1e-12)
