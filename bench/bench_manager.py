@@ -47,7 +47,8 @@ def main():
     overhead = np.asarray(lockstep.all['stages']['controller'])
     realtime = run(model, True, seconds)
     error = np.abs(np.asarray(realtime.all['deadline_error']))
-    idle = idle_loop_lateness(0.008, int(seconds / 0.008 / 4))
+    spin = float(cfg.load_yaml('manager.yaml')['manager']['realtime_clock']['spin'])
+    idle = idle_loop_lateness(0.008, int(seconds / 0.008 / 4), spin=spin)   # the manager's clock policy
     write_result('manager', {
         'overhead_three_trivial_modules': ms(overhead),
         'overhead_target_p50_ms': 0.3,

@@ -4,7 +4,7 @@ manager:
   realtime: false            # false: lockstep (simulated time, /clock); true: absolute deadlines
   real_time_factor: 0.0      # lockstep pacing: 0 = as fast as possible, 1.0 = watchable
   realtime_clock:
-    spin: 0.0003             # s of busy-wait before each deadline
+    spin: 0.001              # s of busy-wait before each deadline (absorbs a wake-up up to this late)
     overrun_threshold: 0.0001  # s late that counts as an overrun (ROBOTIS: 0.1 ms)
     overrun_reset: 0.003     # s: the next deadline after an overrun is now + this (ROBOTIS: 3 ms)
   hardware_process: true     # run the simulated hardware in its own process (overlaps physics)

@@ -37,7 +37,9 @@ class Jitter(unittest.TestCase):
         stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
         cls.periods = np.diff(stamps)
         cls.error = np.abs(cls.periods - CYCLE)
-        cls.idle = idle_loop_lateness(CYCLE, 625)
+        # the same clock policy as the manager's (its busy-wait before each deadline)
+        spin = float(rospy.get_param('/op3_manager/manager/realtime_clock/spin', 0.0003))
+        cls.idle = idle_loop_lateness(CYCLE, 625, spin=spin)
         print('real-time period error over %d cycles: p50 %.3f ms, p99 %.3f ms, max %.3f ms (mean period %.4f ms); '
               'idle-loop lateness on this machine: p50 %.3f ms, p99 %.3f ms, max %.3f ms'
               % (len(cls.periods), np.percentile(cls.error, 50) * 1e3, np.percentile(cls.error, 99) * 1e3,
