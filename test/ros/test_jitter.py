@@ -5,11 +5,12 @@ Each stamp is the wall time at which a cycle woke up; the period error is |conse
 difference - 8 ms|. Prints p50 / p99 / max. The median period error and the absence of catch-up bursts are asserted (the mean period is
 printed: on a machine that stalls, the overrun policy lengthens it). The p99
 bound (1 ms) is asserted when the manager meets it, or when this machine could: an idle loop
-with the same clock policy is measured right after, and if the manager misses the bound while
-*that loop's* p99 is over it too (a virtual machine that stalls its vCPU), the check is reported
-as skipped with both figures (the results file records the skip, so the closing line counts
-it), never as passed.
+with the same clock policy runs in its own process during the same window, and if the manager
+misses the bound while *that loop's* p99 is over it too (a virtual machine that stalls its
+vCPU), the check is reported as skipped with both figures (the results file records the skip,
+so the closing line counts it), never as passed.
 """
+import multiprocessing
 import time
 import unittest
 
@@ -21,7 +22,7 @@ from op3_manager.framework.platform_jitter import idle_loop_lateness
 from op3_manager.ros.testing import Collector, run_rostest_case
 
 CYCLE = 0.008
-WINDOW_S = 10.0
+WINDOW_S = 30.0          # s: 3750 cycles, so that the p99 rests on 37 of them
 P99_LIMIT_S = 0.001
 P50_LIMIT_S = 0.0002
 OVERRUN_RESET_S = 0.003
@@ -32,14 +33,17 @@ class Jitter(unittest.TestCase):
     def setUpClass(cls):
         cls.present = Collector('/robotis/present_joint_states', JointState)
         assert cls.present.wait_count(100, 60.0), 'no present_joint_states'
-        start = cls.present.count()
-        time.sleep(WINDOW_S)
-        stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
+        # the idle loop (the manager's clock policy, its busy-wait before each deadline) runs in a
+        # process of its own during the same window, so that the machine's stalls hit both
+        spin = float(rospy.get_param('/op3_manager/manager/realtime_clock/spin', 0.0003))
+        with multiprocessing.get_context('spawn').Pool(1) as pool:
+            idle = pool.apply_async(idle_loop_lateness, (CYCLE, int(WINDOW_S / CYCLE)), {'spin': spin})
+            start = cls.present.count()
+            time.sleep(WINDOW_S)
+            stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
+            cls.idle = idle.get(timeout=10.0 * WINDOW_S)
         cls.periods = np.diff(stamps)
         cls.error = np.abs(cls.periods - CYCLE)
-        # the same clock policy as the manager's (its busy-wait before each deadline)
-        spin = float(rospy.get_param('/op3_manager/manager/realtime_clock/spin', 0.0003))
-        cls.idle = idle_loop_lateness(CYCLE, 625, spin=spin)
         print('real-time period error over %d cycles: p50 %.3f ms, p99 %.3f ms, max %.3f ms (mean period %.4f ms); '
               'idle-loop lateness on this machine: p50 %.3f ms, p99 %.3f ms, max %.3f ms'
               % (len(cls.periods), np.percentile(cls.error, 50) * 1e3, np.percentile(cls.error, 99) * 1e3,
