@@ -122,11 +122,11 @@ class KinematicController:
     def _lead_mask(self, support, support_weight):
         """Which leg joints the velocity lead acts on: all, or with ``swing_only`` the swing
         leg's in single support and none in double support."""
-        mask = np.ones(12)
-        if self.lead_swing_only:
-            mask[:] = 0.0
-            if support_weight >= 1.0 - 1e-6:
-                mask[slice(6, 12) if support == 'left' else slice(0, 6)] = 1.0
+        if not self.lead_swing_only:
+            return np.ones(12)
+        mask = np.zeros(12)
+        if support_weight >= 1.0 - 1e-6:
+            mask[slice(6, 12) if support == 'left' else slice(0, 6)] = 1.0
         return mask
 
     def deflection(self, q_measured, support, support_weight=1.0, com_acc=None, cop=None):

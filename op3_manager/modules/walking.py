@@ -384,15 +384,16 @@ class WalkingModule(MotionModule):
         return root, self.touchdown[1], np.zeros(4)
 
     def _measured_landing(self, q, root, landed):
-        """Odometry's feet in double support (see landing_measure_at), from the
-        encoders (which see the servos' deflection) and the IMU: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
-        yaw over that sole (a sole that turned on the ground, turned about its centre), then
-        the landed sole through the leg chain from it, flat on the ground."""
-        measured = self.kin.support_task(q, root)
+        """Odometry's feet in double support (see landing_measure_at), from the encoders (which
+        see the servos' deflection) and the IMU: the root sole's odom yaw from the IMU's torso yaw
+        less the chain's torso yaw over that sole (a sole that turned on the ground, turned about
+        its centre), then the landed sole through the leg chain from it, flat on the ground."""
+        frames = self.kin.frames(q)
+        measured = self.kin.support_task(q, root, frames)
         chain = self.estimate[root].copy()
         chain[:3, :3] = chain[:3, :3] @ measured.torso_rotation
         quaternion = _imu_quaternion(self._sensors)
-        rotation = self._imu_torso_rotation(q, quaternion, chain)
+        rotation = self._imu_torso_rotation(q, quaternion, chain, frames)
         if rotation is not None:
             root_yaw = yaw_of(rotation) - yaw_of(measured.torso_rotation)
             self.estimate[root] = pose_matrix(self.estimate[root][:3, 3], root_yaw)

@@ -243,7 +243,7 @@ class ManagerNode:
         if truth is not None:
             self.judge.record(manager.now, truth, self.activity())
         if manager.cycle_index % self.truth_every == 0:
-            self._publish_odometry(stamp, truth)
+            self._publish_odometry(stamp, np.array(present), truth)
             if truth is not None:
                 self._publish_truth(stamp, truth)
         if manager.now >= self._next_diagnostics:
@@ -259,16 +259,15 @@ class ManagerNode:
         t.transform.rotation = Quaternion(*quaternion_from_matrix(pose))
         return t
 
-    def _publish_odometry(self, stamp, truth):
-        """/odom and tf. odom -> body_link from the walking module's odometry (the encoders and
-        the IMU: what the real robot has); world -> odom from the ground truth when there is
-        one (what a perfect localization would publish: the odometry's drift), so that rviz in
-        ``world`` shows the true pose and in ``odom`` the estimated one. Without a walking
-        module, world -> body_link from the ground truth."""
+    def _publish_odometry(self, stamp, q, truth):
+        """/odom and tf from the present joints q (rad, model order). odom -> body_link from the
+        walking module's odometry (the encoders and the IMU: what the real robot has);
+        world -> odom from the ground truth when there is one (what a perfect localization would
+        publish: the odometry's drift), so that rviz in ``world`` shows the true pose and in
+        ``odom`` the estimated one. Without a walking module, world -> body_link from the
+        ground truth."""
         world = self.ros_cfg['world_frame_id']
         odom = self.ros_cfg['odom_frame_id']
-        c = self.controller
-        q = np.array([c.dxls[n].present_position for n in c.joint_names])
         imu = None if self.manager.imu is None else self.manager.imu['orientation']
         odom_pose = self.navigation.odometry(stamp, q, imu)
         transforms = []
