@@ -79,9 +79,19 @@ class DynamixelBus:
     # ----------------------------------------------------------------- the bus itself
     def cycle(self, period):
         """Deliver last cycle's writes, run the servos for one period, sample the answers."""
-        self._deliver(self._in_flight)
-        self.stats.last_cycle_bus_time = self.cycle_bus_time(self._in_flight)
-        self._in_flight, self._pending = self._pending, []
+        delivered, self._in_flight, self._pending = self._in_flight, self._pending, []
+        self._run(period, delivered)
+
+    def cycle_queued(self, period):
+        """The same cycle when the writes queued so far are already last cycle's: the hardware
+        process (process.py) simulates each cycle before the manager's request for it arrives,
+        so a cycle's writes reach it only after that cycle, at the start of the next one."""
+        delivered, self._pending = self._pending, []
+        self._run(period, delivered)
+
+    def _run(self, period, delivered):
+        self._deliver(delivered)
+        self.stats.last_cycle_bus_time = self.cycle_bus_time(delivered)
         self.servos.run_cycle(period)
         self._sample()
         self.stats.cycles += 1

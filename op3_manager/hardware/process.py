@@ -2,8 +2,12 @@
 
 The one-cycle pipeline of the bus makes this exact, not an approximation: the physics of
 cycle k runs with the goals written in cycle k-1, and what it samples is read only in cycle
-k+1; so while the hardware process steps cycle k, the manager publishes and computes. On the
-real OP3 the bus transfer overlaps the sleep in the same way.
+k+1. So the hardware process simulates cycle k as soon as it has cycle k-1's writes, before
+the manager's request for cycle k arrives: it answers that request at once and goes on with
+cycle k+1 while the manager publishes and computes cycle k+1's goals. A cycle of the pair
+costs the longer of the two sides' work, not their sum; what the manager reads is, to the
+bit, what the hardware in its own process would give (test_hardware.py checks it). Forwarded
+world calls (a push) act from the first cycle not yet simulated, one later than in process.
 
 ``HardwareProcess`` offers what the manager uses of ``Hardware`` (a ``bus`` with bulk_read,
 sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``servos.units``; a
@@ -38,14 +42,19 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
                 'imu': world.imu(),
                 'truth': world.ground_truth()}
     conn.send(('ready', reply()))
+    ahead = None  # the reply of the cycle simulated before its request arrived
     while True:
         kind, payload = conn.recv()
         if kind == 'cycle':
             writes, period = payload
-            for method, args in writes:
+            if ahead is None:  # the first cycle: it runs with no writes
+                bus.cycle_queued(period)
+                ahead = reply()
+            conn.send(('cycle', ahead))
+            for method, args in writes:  # this cycle's writes, delivered at the start of the next
                 getattr(bus, method)(*args)
-            bus.cycle(period)
-            conn.send(('cycle', reply()))
+            bus.cycle_queued(period)
+            ahead = reply()
         elif kind == 'call':
             name, args, kwargs = payload
             try:

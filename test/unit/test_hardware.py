@@ -258,3 +258,33 @@ def test_support_polygon_geometry():
     right[1, 3] = -0.3
     both = support_polygon([pose, right], (0.2, 0.1))
     assert signed_distance(both, [0.0, -0.15]) < 0  # between the feet: inside the hull
+
+
+def test_hardware_process_reads_what_the_hardware_in_process_reads(model):
+    """The process simulates each cycle before its request arrives (process.py): the manager
+    must still read, cycle by cycle, exactly what the same hardware in its own process gives."""
+    from op3_manager.hardware.factory import build_hardware_process
+    hw_cfg = load_hardware_config()
+    local, remote = build_hardware(model, hw_cfg), build_hardware_process(model, hw_cfg)
+    try:
+        for k in range(60):
+            reads = []
+            for hw in (local, remote):
+                read = hw.bus.bulk_read()
+                reads.append((read.values, read.lost, read.errors, hw.world.imu(), hw.bus.stats.cycles,
+                              hw.bus.stats.last_cycle_bus_time))
+                hw.bus.sync_write('goal_position', {'l_sho_pitch': 2048 + 6 * k, 'r_knee': 2048 - 700 - 3 * k})
+                if k == 20:
+                    hw.bus.sync_write('position_p_gain', {'r_knee': 1600})
+                    hw.bus.write('l_knee', 'model_number', 7)  # refused (read-only): reported in cycle k+2
+                hw.bus.cycle(CYCLE)
+            (v0, lost0, err0, imu0, n0, t0), (v1, lost1, err1, imu1, n1, t1) = reads
+            assert v0 == v1 and lost0 == lost1 and err0 == err1 and n0 == n1 and t0 == t1, 'cycle %d' % k
+            for key in ('orientation', 'gyro', 'acc'):
+                assert np.array_equal(imu0[key], imu1[key]), 'cycle %d %s' % (k, key)
+            if k == 22:
+                assert local.bus.write_errors and remote.bus.write_errors
+                assert [e[:2] for e in local.bus.write_errors] == [e[:2] for e in remote.bus.write_errors]
+    finally:
+        local.close()
+        remote.close()
