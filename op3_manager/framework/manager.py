@@ -3,8 +3,10 @@
 Commands from other threads (ROS callbacks) go through ``submit``: they run at the start of
 the next cycle, in the loop's thread, so modules never see concurrent changes. The OpenCR's
 IMU reaches the controller one cycle late, as over the real bus. With the hardware in its own
-process (hardware/process.py) the 'hardware' stage only sends the cycle; the physics then runs
-while this process publishes, and the next cycle's read waits for it.
+process (hardware/process.py) the 'hardware' stage only sends the cycle and the 'simulation'
+stage is that process's own time for the cycle read ('simulation_wait': how long the read
+waited for it, inside 'controller'); it simulates the next cycle while this
+process publishes and computes, and the next cycle's read waits for it if it is not done.
 """
 import queue
 import threading
@@ -99,7 +101,9 @@ class Manager:
         self.wake_wall = time.time()  # the cycle's wake-up, on the wall clock (real-time stamps)
         t0 = time.perf_counter()
         self._run_commands()
+        t_wait = time.perf_counter()
         self.imu = self._read_imu()  # what the OpenCR sent with last cycle's bulk read
+        waited = time.perf_counter() - t_wait  # a hardware process not done with the cycle yet
         self.controller.process(self.sensors_in())
         t1 = time.perf_counter()
         self.hardware.bus.cycle(self.period)  # may run on in the hardware process while we publish
@@ -112,6 +116,12 @@ class Manager:
         stages['hardware'] = t2 - t1
         stages['publish'] = t3 - t2
         stages['cycle'] = t3 - t0
+        simulated = getattr(self.hardware, 'compute_time', None)
+        if simulated is not None and simulated() is not None:
+            # the hardware process's own time for the cycle just read: with the manager's
+            # 'cycle' it says which side sets the pace of a lockstep run
+            stages['simulation'] = simulated()
+            stages['simulation_wait'] = waited
         self.last_stages = stages
         self.stats.record(timing, stages, self.controller.module_times, self.hardware.bus.stats.last_cycle_bus_time)
         self.cycle_index += 1

@@ -77,12 +77,14 @@ class ControlTable:
 
     def get(self, name):
         """The value of an item (raw units)."""
-        item = self.layout.item(name)
+        items = self.layout.items
+        item = items[name] if name in items else self.layout.item(name)  # the firmware's hot path
         return item.codec.unpack_from(self.memory, item.address)[0]
 
     def set(self, name, value):
         """Firmware-side update (read-only items included); range still enforced."""
-        item = self.layout.item(name)
+        items = self.layout.items
+        item = items[name] if name in items else self.layout.item(name)
         item.codec.pack_into(self.memory, item.address, max(item.minimum, min(item.maximum, int(value))))
 
     def write(self, name, value):

@@ -15,6 +15,7 @@ sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``servos.
 as a synchronous request. Inputs and outputs are plain Python data, pickled over a pipe.
 """
 import multiprocessing as mp
+import time
 
 from op3_manager.hardware.bus import BulkRead, BusStats
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
@@ -41,6 +42,14 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': world.imu(),
                 'truth': world.ground_truth()}
+    def simulate(period):
+        """One cycle and its reply, with the seconds this process spent on them."""
+        start = time.perf_counter()
+        bus.cycle_queued(period)
+        out = reply()
+        out['compute'] = time.perf_counter() - start
+        return out
+
     conn.send(('ready', reply()))
     ahead = None  # the reply of the cycle simulated before its request arrived
     while True:
@@ -48,13 +57,11 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         if kind == 'cycle':
             writes, period = payload
             if ahead is None:  # the first cycle: it runs with no writes
-                bus.cycle_queued(period)
-                ahead = reply()
+                ahead = simulate(period)
             conn.send(('cycle', ahead))
             for method, args in writes:  # this cycle's writes, delivered at the start of the next
                 getattr(bus, method)(*args)
-            bus.cycle_queued(period)
-            ahead = reply()
+            ahead = simulate(period)
         elif kind == 'call':
             name, args, kwargs = payload
             try:
@@ -140,6 +147,11 @@ class HardwareProcess:
         self.latest()  # one cycle in flight at a time
         self._conn.send(('cycle', (writes, period)))
         self._pending = True
+
+    def compute_time(self):
+        """Seconds the hardware process spent simulating the last cycle received (physics,
+        firmware, bus and the reply), or None before the first."""
+        return self._latest.get('compute')
 
     def finished(self):
         """The reply of the last cycle already received (no wait)."""

@@ -75,8 +75,12 @@ class ServoBank:
         self._kpi = a['position_i_gain'] / self.i_div
         self._kpd = a['position_d_gain'] / self.d_div
         self._pwm_cap = np.minimum(a['pwm_limit'], a['goal_pwm'])
+        self._pwm_floor = -self._pwm_cap
+        self._overload_pwm = self.overload_margin * self._pwm_cap
+        self._goal = np.minimum(np.maximum(a['goal_position'], a['min_position_limit']), a['max_position_limit'])
         self._tau_limit = np.minimum(a['current_limit'] * self.current_unit / self.i_stall * self.tau_stall,
                                      self.tau_stall)
+        self._tau_floor = -self._tau_limit
         self._driving = ((a['torque_enable'] > 0) & (a['hardware_error_status'] == 0)).astype(float)
         self._all_position_mode = bool(np.all(a['operating_mode'] == POSITION_MODE))
 
@@ -87,9 +91,12 @@ class ServoBank:
                 table.set('torque_enable', 0)  # the firmware keeps torque off until a reboot
             self.integral[i] = 0.0
             self.vel_integral[i] = 0.0
-        if item_name in self._arrays:
-            self._arrays[item_name][i] = self.tables[i].get(item_name)
-            if item_name != 'goal_position':
+        a = self._arrays
+        if item_name in a:
+            a[item_name][i] = self.tables[i].get(item_name)
+            if item_name == 'goal_position':  # the hot path: one goal, clamped to the position limits
+                self._goal[i] = min(max(a['goal_position'][i], a['min_position_limit'][i]), a['max_position_limit'][i])
+            else:
                 self._derive()
 
     def value(self, item_name):
@@ -119,8 +126,7 @@ class ServoBank:
         a = self._arrays
         ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
         self.present_ticks = ticks
-        goal = np.minimum(np.maximum(a['goal_position'], a['min_position_limit']), a['max_position_limit'])
-        error = goal - ticks
+        error = self._goal - ticks
         if self.backlash_ticks > 0.0:  # the gear's slop: no drive until the error exceeds it
             error = np.sign(error) * np.maximum(np.abs(error) - 0.5 * self.backlash_ticks, 0.0)
         self.integral += error
@@ -133,22 +139,20 @@ class ServoBank:
             self.vel_integral += vel_error
             pwm_velocity = a['velocity_p_gain'] / 128.0 * vel_error + a['velocity_i_gain'] / 65536.0 * self.vel_integral
             pwm_cmd = np.where(a['operating_mode'] == POSITION_MODE, pwm_cmd, pwm_velocity)
-        pwm_cap = self._pwm_cap
-        self.pwm = np.minimum(np.maximum(pwm_cmd, -pwm_cap), pwm_cap)
+        self.pwm = np.minimum(np.maximum(pwm_cmd, self._pwm_floor), self._pwm_cap)
         torque = self.tau_stall * (self.pwm / self.pwm_full - velocity / self.w_no_load)
         if not self._all_position_mode:
             # current mode: the goal current (signed units) sets the torque directly
             current_torque = a['goal_current'] * self.current_unit / self.i_stall * self.tau_stall
             torque = np.where(a['operating_mode'] == CURRENT_MODE, current_torque, torque)
-        tau_limit = self._tau_limit
-        torque = np.minimum(np.maximum(torque, -tau_limit), tau_limit) * self._driving
+        torque = np.minimum(np.maximum(torque, self._tau_floor), self._tau_limit) * self._driving
         self.torque = torque
-        self._overload_watch(pwm_cmd, pwm_cap)
+        self._overload_watch(pwm_cmd)
         friction = self.viscous * velocity + self.coulomb * np.tanh(velocity / self.coulomb_speed)
         return torque - friction
 
-    def _overload_watch(self, pwm_cmd, pwm_cap):
-        at_limit = self._driving * (np.abs(pwm_cmd) >= self.overload_margin * pwm_cap)
+    def _overload_watch(self, pwm_cmd):
+        at_limit = self._driving * (np.abs(pwm_cmd) >= self._overload_pwm)
         self.at_limit_time = (self.at_limit_time + self.period) * at_limit
         if self.at_limit_time.max() <= self.overload_time:
             return
@@ -161,8 +165,11 @@ class ServoBank:
         self.present_ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
         current = self.torque / self.tau_stall * self.i_stall / self.current_unit
         vel_units = velocity / self.rad_s_per_vel_unit
-        for i, table in enumerate(self.tables):
-            table.set('present_position', int(self.present_ticks[i]))
-            table.set('present_velocity', int(vel_units[i]))
-            table.set('present_current', int(current[i]))
-            table.set('present_pwm', int(self.pwm[i]))
+        # int() truncates toward zero, as the firmware's conversion does
+        rows = zip(self.tables, self.present_ticks.astype(int).tolist(), vel_units.astype(int).tolist(),
+                   current.astype(int).tolist(), self.pwm.astype(int).tolist())
+        for table, ticks, vel, amps, pwm in rows:
+            table.set('present_position', ticks)
+            table.set('present_velocity', vel)
+            table.set('present_current', amps)
+            table.set('present_pwm', pwm)

@@ -62,6 +62,14 @@ class PyBulletWorld(JointBackend):
             pybullet.changeDynamics(self.body, side, lateralFriction=friction, spinningFriction=spinning,
                                     physicsClientId=c)
         self._add_armature(float(servo_cfg['armature']))
+        # constants of the ground-truth queries: the base link frame in its inertial frame,
+        # every link's mass (base first), link index -> name
+        dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
+        self._base_from_inertial = inverse_transform(_pose(dyn[3], dyn[4]))
+        self._link_ids = list(range(pybullet.getNumJoints(self.body, physicsClientId=c)))
+        self._masses = np.array([pybullet.getDynamicsInfo(self.body, i, physicsClientId=c)[0]
+                                 for i in [-1] + self._link_ids])
+        self._link_names = {v: k for k, v in self.link_index.items()}
         # PyBullet's default joint motors off: the servos' torques are all that drives the joints
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
                                            forces=[0.0] * len(self.joint_ids), physicsClientId=c)
@@ -171,8 +179,7 @@ class PyBulletWorld(JointBackend):
         c = self.client
         if index == -1:
             pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=c)
-            dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
-            return _pose(pos, orn) @ inverse_transform(_pose(dyn[3], dyn[4]))
+            return _pose(pos, orn) @ self._base_from_inertial
         state = pybullet.getLinkState(self.body, index, computeForwardKinematics=1, physicsClientId=c)
         return _pose(state[4], state[5])
 
@@ -195,13 +202,15 @@ class PyBulletWorld(JointBackend):
     def contacts(self):
         """Robot-ground contact points: list of (link name, world point, normal force N, force
         vector N acting on the robot)."""
-        out = []
-        names = {v: k for k, v in self.link_index.items()}
-        for cp in pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client):
-            normal = np.asarray(cp[7])  # on the plane, pointing to the robot
-            force = cp[9] * normal + cp[10] * np.asarray(cp[11]) + cp[12] * np.asarray(cp[13])
-            out.append((names.get(cp[3], str(cp[3])), np.asarray(cp[6]), float(cp[9]), force))
-        return out
+        points = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
+        if not points:
+            return []
+        names = self._link_names
+        # per point: normal force, the normal (on the plane, towards the robot), the two
+        # friction forces and their directions, the point on the robot
+        rows = np.array([(cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6] for cp in points])
+        forces = rows[:, 0:1] * rows[:, 1:4] + rows[:, 4:5] * rows[:, 5:8] + rows[:, 8:9] * rows[:, 9:12]
+        return [(names.get(cp[3], str(cp[3])), rows[i, 12:15], float(cp[9]), forces[i]) for i, cp in enumerate(points)]
 
     def foot_wrenches(self, contacts=None):
         """Per foot: total force (N, world), and centre of pressure (world point) or None."""
@@ -231,30 +240,28 @@ class PyBulletWorld(JointBackend):
         return sorted({name for name, _, _, _ in contacts if name not in feet})
 
     def ground_truth(self):
-        """One cycle's ground truth (world frame, SI units)."""
+        """One cycle's ground truth (world frame, SI units). The links' poses come from one
+        forward-kinematics query of all links."""
         contacts = self.contacts()
+        client = self.client
+        pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
+        states = pybullet.getLinkStates(self.body, self._link_ids, computeForwardKinematics=1, physicsClientId=client)
+        soles = {}
+        for side, link in self.model.sole_links.items():
+            state = states[self.link_index[link]]
+            soles[side] = _pose(state[4], state[5])
+        com = self._masses @ np.vstack([pos] + [s[0] for s in states]) / self._masses.sum()
         return {
             'time': self.time,
-            'torso_pose': self.torso_pose(),
+            'torso_pose': _pose(pos, orn) @ self._base_from_inertial,
             'torso_twist': self.torso_twist(),
-            'sole_poses': {side: self.sole_pose(side) for side in ('left', 'right')},
+            'sole_poses': {side: soles[side] for side in ('left', 'right')},
             'feet': self.foot_wrenches(contacts),
             'zmp': self.zmp(contacts),
             'non_sole_contacts': self.non_sole_ground_contacts(contacts),
             'normal_force': sum(c[2] for c in contacts),
-            'com': self.center_of_mass(),
+            'com': com,
         }
-
-    def center_of_mass(self):
-        """The whole body's centre of mass (world, m), from PyBullet's link states."""
-        c = self.client
-        pos, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=c)
-        if not hasattr(self, '_masses'):
-            self._masses = np.array([pybullet.getDynamicsInfo(self.body, i, physicsClientId=c)[0]
-                                     for i in range(-1, pybullet.getNumJoints(self.body, physicsClientId=c))])
-        states = pybullet.getLinkStates(self.body, list(range(len(self._masses) - 1)), physicsClientId=c)
-        points = np.vstack([pos] + [s[0] for s in states])
-        return self._masses @ points / self._masses.sum()
 
     def push(self, force, duration):
         """Push the torso with a world-frame force (N) at its centre of mass for duration (s);

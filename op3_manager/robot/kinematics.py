@@ -143,12 +143,26 @@ class Kinematics:
         self.support_mask = {'left': np.arange(12) < 6, 'right': np.arange(12) >= 6}
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
+        self._frames_key, self._frames = None, None
 
     # ------------------------------------------------------------------ forward kinematics
     def frames(self, q):
-        """(n_links, 4, 4) frame of every link in the base frame, for joint vector q (rad)."""
+        """(n_links, 4, 4) frame of every link in the base frame, for joint vector q (rad).
+        Read-only: the last result is kept and given again for the same q (a cycle asks for
+        the measured joints' frames several times: the walking module, the kinematic control,
+        the odometry)."""
+        q = np.asarray(q, dtype=float)
+        key = q.tobytes()
+        if key == self._frames_key:
+            return self._frames
+        out = self._compute_frames(q)
+        out.flags.writeable = False
+        self._frames_key, self._frames = key, out
+        return out
+
+    def _compute_frames(self, q):
         theta = np.zeros(len(self.link_names))
-        theta[self.revolute] = np.asarray(q, dtype=float)[self.q_index[self.revolute]]
+        theta[self.revolute] = q[self.q_index[self.revolute]]
         s = np.sin(theta)[:, None, None]
         c = np.cos(theta)[:, None, None]
         rot = np.eye(3) + s * self._k1 + (1.0 - c) * self._k2

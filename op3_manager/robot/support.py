@@ -37,14 +37,13 @@ def support_polygon(sole_poses, sole_size):
 
 
 def signed_distance(polygon, point):
-    """Distance (m) from point to the polygon's boundary: negative inside, positive outside."""
-    point = np.asarray(point, dtype=float)[:2]
-    n = len(polygon)
-    inside = all(_cross2(polygon[i], polygon[(i + 1) % n], point) >= 0 for i in range(n))
-    best = np.inf
-    for i in range(n):
-        a, b = polygon[i], polygon[(i + 1) % n]
-        ab = b - a
-        t = np.clip(np.dot(point - a, ab) / max(np.dot(ab, ab), 1e-18), 0.0, 1.0)
-        best = min(best, float(np.linalg.norm(point - (a + t * ab))))
+    """Distance (m) from point to the polygon's boundary: negative inside, positive outside.
+    ``polygon``: (n, 2) counter-clockwise vertices (as convex_hull gives them)."""
+    a = np.asarray(polygon, dtype=float)
+    ab = np.roll(a, -1, axis=0) - a          # each edge, from its vertex to the next
+    ap = np.asarray(point, dtype=float)[:2] - a
+    inside = bool(np.all(ab[:, 0] * ap[:, 1] - ab[:, 1] * ap[:, 0] >= 0.0))
+    t = np.clip(np.einsum('ij,ij->i', ap, ab) / np.maximum(np.einsum('ij,ij->i', ab, ab), 1e-18), 0.0, 1.0)
+    offsets = ap - t[:, None] * ab           # from the nearest point of each edge to the point
+    best = float(np.sqrt(np.einsum('ij,ij->i', offsets, offsets).min()))
     return -best if inside else best
