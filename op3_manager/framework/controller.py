@@ -134,7 +134,7 @@ class Controller:
             dxl = self.dxls[name]
             offset = self.offsets[name] if self.offsets_enabled else 0.0
             if 'present_position' in values:
-                dxl.present_position = float(self.units.ticks_to_rad(values['present_position'])) - offset
+                dxl.present_position = self.units.tick_to_rad(values['present_position']) - offset
             if 'present_velocity' in values:
                 dxl.present_velocity = float(self.units.units_to_rad_s(values['present_velocity']))
             if 'present_current' in values:
@@ -236,7 +236,7 @@ class Controller:
                             % (joint, goal, info.lower, info.upper), clamped != goal)
             dxl.goal_position = clamped
             offset = self.offsets[joint] if self.offsets_enabled else 0.0
-            ticks[joint] = int(self.units.rad_to_ticks(clamped + offset))
+            ticks[joint] = self.units.rad_to_tick(clamped + offset)
             if owner != NONE:
                 state = self.modules[owner].result[joint]
                 for gain in GAIN_ITEMS:

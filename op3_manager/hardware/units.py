@@ -18,6 +18,15 @@ class Units:
         """Goal ticks of a position in rad (rounded to the nearest tick)."""
         return np.rint(np.asarray(rad) / self.rad_per_tick).astype(np.int64) + self.zero_tick
 
+    def rad_to_tick(self, rad):
+        """rad_to_ticks of one float, as a Python int (the controller's per-joint path; round()
+        rounds half to even as np.rint does)."""
+        return round(rad / self.rad_per_tick) + self.zero_tick
+
+    def tick_to_rad(self, tick):
+        """ticks_to_rad of one value, as a Python float."""
+        return (float(tick) - self.zero_tick) * self.rad_per_tick
+
     def ticks_to_rad(self, ticks):
         return (np.asarray(ticks, dtype=float) - self.zero_tick) * self.rad_per_tick
 

@@ -37,6 +37,14 @@ def test_units_are_the_firmware_units(device):
     # 0.229 rpm; the device file's 41.7079 units per rad/s rounds it (they differ by 2e-4)
     assert u.rad_s_per_unit * 41.7079 == pytest.approx(1.0, rel=5e-4)
     assert u.amps_to_units(0.00269 * 10) == 10
+    # the per-joint scalar forms agree with the array forms, half-ticks included
+    rng = np.random.default_rng(3)
+    rads = np.concatenate([rng.uniform(-3.2, 3.2, 2000), (np.arange(-50, 50) + 0.5) * u.rad_per_tick])
+    for rad in rads:
+        for value in (float(rad), np.float64(rad)):
+            tick = u.rad_to_tick(value)
+            assert type(tick) is int and tick == int(u.rad_to_ticks(value))
+            assert type(u.tick_to_rad(tick)) is float and u.tick_to_rad(tick) == float(u.ticks_to_rad(tick))
 
 
 def test_control_table_by_name_and_address(device):
