@@ -1,5 +1,6 @@
 """Benchmark: the demonstration in lockstep (wait, stand, ten steps, sit; 22 s of robot time),
-headless, as `make demo` runs it without the bag: its real-time factor and the walking
+headless, as `make demo` runs it without the bag: its real-time factor (robot time over the
+wall time of the loop, from the first cycle to the last; start-up reported apart) and the walking
 module's whole cycle (kinematics + both MPC QPs + kinematic control). Targets: demo at least
 5x faster than real time; walking cycle p99 under 2 ms."""
 import json
@@ -23,7 +24,11 @@ def main():
         'robot_seconds': summary['robot_seconds'], 'wall_seconds': summary['wall_seconds'],
         'real_time_factor': summary['real_time_factor'], 'target_real_time_factor': 5.0,
         'walking_cycle_ms': {k: walking[k] for k in ('p50', 'p99', 'max', 'mean')}, 'target_walking_p99_ms': 2.0,
-        'manager_cycle_ms': {k: summary['timing']['stages_ms']['cycle'][k] for k in ('p50', 'p99', 'max')},
+        'startup_seconds': summary['startup_seconds'],
+        'manager_cycle_ms': {k: summary['timing']['stages_ms']['cycle'][k] for k in ('p50', 'p99', 'max', 'mean')},
+        # the hardware process's own time per cycle, and the manager's wait for it: which side sets the pace
+        'hardware_process_cycle_ms': {k: summary['timing']['stages_ms']['simulation'][k] for k in ('p50', 'p99', 'mean')},
+        'manager_wait_for_hardware_ms': {k: summary['timing']['stages_ms']['simulation_wait'][k] for k in ('p50', 'p99', 'mean')},
         'meets_targets': summary['real_time_factor'] >= 5.0 and walking['p99'] < 2.0,
         'balance_verdicts': summary['balance']['verdicts'],
     })

@@ -49,6 +49,7 @@ def point_msg(stamp, frame, x, y, z):
 
 class ManagerNode:
     def __init__(self):
+        self.created = time.monotonic()  # start-up (the hardware process, PyBullet, ROS) counts apart
         self.manager_cfg = load_section('manager.yaml', 'manager', '~manager')
         self.ros_cfg = load_section('manager.yaml', 'ros', '~ros')
         for key in ('realtime', 'control_cycle_ms', 'real_time_factor'):
@@ -66,7 +67,7 @@ class ManagerNode:
         else:
             self.hardware = build_hardware(self.model, hw_cfg)
         self.manager = Manager(self.model, self.hardware, self.manager_cfg)
-        self.wall_start = time.monotonic()
+        self.wall_start = None  # the first cycle's wall time: a run's real-time factor is the loop's
         self.controller = self.manager.controller
         self.lockstep = self.manager.clock.lockstep
         self.duration = float(private('duration', 0.0))
@@ -331,6 +332,7 @@ class ManagerNode:
         return self.judge.summary(steps, float(np.linalg.norm(end - start)))
 
     def spin(self):
+        self.wall_start = time.monotonic()
         while not rospy.is_shutdown():
             if self.duration > 0 and self.manager.now >= self.duration:
                 break
@@ -354,7 +356,8 @@ class ManagerNode:
             rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms' % (name, figures['mean'], figures['p99'], figures['max']))
         balance = self.walk_results()
         result = {'timing': summary, 'bus': vars(self.hardware.bus.stats), 'balance': balance,
-                  'wall_seconds': time.monotonic() - self.wall_start, 'robot_seconds': self.manager.now}
+                  'wall_seconds': time.monotonic() - self.wall_start, 'robot_seconds': self.manager.now,
+                  'startup_seconds': self.wall_start - self.created}
         result['real_time_factor'] = result['robot_seconds'] / max(result['wall_seconds'], 1e-9)
         for path in [p for p in (self.summary_file,) if p]:
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)

@@ -7,8 +7,9 @@ import sys
 def text_summary(summary):
     t, b = summary['timing'], summary['balance']
     lines = [
-        'op3_manager demo: %.1f s of robot time in %.1f s of wall time (%.2fx real time)'
-        % (summary['robot_seconds'], summary['wall_seconds'], summary['real_time_factor']),
+        'op3_manager demo: %.1f s of robot time in %.1f s of wall time (%.2fx real time; start-up %.1f s apart)'
+        % (summary['robot_seconds'], summary['wall_seconds'], summary['real_time_factor'],
+           summary.get('startup_seconds', float('nan'))),
         'steps taken: %d of %d planned; distance walked %.3f m (plan %.3f m)'
         % (b.get('steps_taken', 0), len(b.get('landings', [])), b.get('distance_walked_m', float('nan')),
            b.get('planned_distance_m', float('nan'))),
@@ -27,6 +28,10 @@ def text_summary(summary):
         % (t['period_ms']['mean'], t['stages_ms']['cycle']['p50'], t['stages_ms']['cycle']['p99'],
            t['bus_time_ms']['mean'], t['overruns']),
     ]
+    simulation = t['stages_ms'].get('simulation')
+    if simulation:
+        lines.append('hardware process: %.2f ms per cycle mean (p99 %.2f ms); the manager waited for it %.2f ms mean'
+                     % (simulation['mean'], simulation['p99'], t['stages_ms']['simulation_wait']['mean']))
     for name, figures in sorted(t['modules_ms'].items()):
         lines.append('  module %-16s %6d cycles, mean %.3f ms, p99 %.3f ms' % (name, figures['n'], figures['mean'], figures['p99']))
     lines.append('verdicts: ' + ', '.join('%s %s' % (k, 'ok' if v else 'FAILED') for k, v in b.get('verdicts', {}).items()))
