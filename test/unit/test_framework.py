@@ -267,3 +267,24 @@ def test_timing_figures_match_numpys_percentiles():
         assert figures['p99'] == pytest.approx(np.percentile(ms, 99), abs=1e-12)
         assert (figures['min'], figures['max'], figures['n']) == (ms.min(), ms.max(), n)
         assert figures['mean'] == pytest.approx(ms.mean(), abs=1e-12)
+
+
+def test_manager_times_the_hardware_process(model):
+    """With the hardware in its own process the manager records that process's own time per
+    cycle ('simulation', physics at 1 kHz: never zero) and how long its read waited for it."""
+    from op3_manager import config as cfg
+    from op3_manager.framework.manager import Manager
+    from op3_manager.hardware.factory import build_hardware_process
+    hw = build_hardware_process(model, load_hardware_config())
+    try:
+        manager_cfg = dict(cfg.load_yaml('manager.yaml')['manager'], motion_modules=[], realtime=False)
+        manager = Manager(model, hw, manager_cfg)
+        for _ in range(20):
+            manager.step()
+        stages = manager.stats.all['stages']
+        assert len(stages['simulation']) >= 19 and min(stages['simulation']) > 0.0
+        assert len(stages['simulation_wait']) == len(stages['simulation']) and min(stages['simulation_wait']) >= 0.0
+        # the 20th step read the answer of the 19th cycle; the 20th is in flight
+        assert manager.hardware.bus.stats.cycles == 19
+    finally:
+        hw.close()
