@@ -144,6 +144,7 @@ class Kinematics:
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
         self._frames_key, self._frames = None, None
+        self._task_key, self._task = None, None
 
     # ------------------------------------------------------------------ forward kinematics
     def frames(self, q):
@@ -194,9 +195,21 @@ class Kinematics:
     # ------------------------------------------------------------------ support-rooted task
     def support_task(self, q, support, frames=None):
         """Task quantities and their 12x12 Jacobian in the frame of the support sole
-        ('left' or 'right'); the other sole is the swing sole."""
+        ('left' or 'right'); the other sole is the swing sole. Read-only, and kept for the
+        same q and support as the last call (as ``frames``)."""
+        q = np.asarray(q, dtype=float)
+        key = (q.tobytes(), support)
+        if key == self._task_key:
+            return self._task
+        task = self._compute_support_task(q, support, self.frames(q) if frames is None else frames)
+        for value in vars(task).values():
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False
+        self._task_key, self._task = key, task
+        return task
+
+    def _compute_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'
-        frames = self.frames(q) if frames is None else frames
         weighted = self.mass[:, None] * self.link_coms(frames)
         total_moment = weighted.sum(axis=0)
         cols = self.leg_cols
