@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from op3_manager.hardware.control_table import ControlTableError
+from op3_manager.hardware.control_table import ControlTableError, ItemBlock
 
 
 @dataclass
@@ -41,8 +41,7 @@ class DynamixelBus:
         self.cfg = bus_cfg
         self.read_items = list(bus_cfg['read_items'])
         layout = next(iter(self.tables.values())).layout
-        for item in self.read_items:
-            layout.item(item)  # unknown items fail here, at start-up
+        self._read_block = ItemBlock(layout, self.read_items)  # unknown items fail here, at start-up
         faults = bus_cfg.get('faults', {}) or {}
         self.loss_probability = float(faults.get('read_loss_probability', 0.0))
         self.silent = set(faults.get('silent_joints', []) or [])
@@ -119,8 +118,7 @@ class DynamixelBus:
                 self.stats.lost_packets += 1
                 self.stats.losses_by_joint[name] = self.stats.losses_by_joint.get(name, 0) + 1
                 continue
-            table = self.tables[name]
-            self._last[name] = {item: table.get(item) for item in self.read_items}
+            self._last[name] = dict(zip(self.read_items, self._read_block.get(self.tables[name])))
 
     # ----------------------------------------------------------------- bus-time model
     def _packet_time(self, n_bytes):

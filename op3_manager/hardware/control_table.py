@@ -6,6 +6,8 @@ items in two's complement. EEPROM items refuse writes while torque is enabled, a
 import struct
 from dataclasses import dataclass, field
 
+import numpy as np
+
 
 class ControlTableError(ValueError):
     """A refused read or write (unknown item, read-only, out of range, EEPROM with torque on)."""
@@ -23,17 +25,58 @@ class Item:
     default: int
     codec: struct.Struct = field(init=False, repr=False, compare=False)
 
+    signed: bool = field(init=False, repr=False, compare=False)
+    writable: bool = field(init=False, repr=False, compare=False)
+
     def __post_init__(self):
+        object.__setattr__(self, 'signed', self.minimum < 0)
+        object.__setattr__(self, 'writable', 'W' in self.access)
+        object.__setattr__(self, 'codec', struct.Struct('<' + self.format_char))
+
+    @property
+    def format_char(self):
+        """The item's struct format character (little-endian, its size and sign)."""
         fmt = {1: 'b', 2: 'h', 4: 'i'}[self.size]
-        object.__setattr__(self, 'codec', struct.Struct('<' + (fmt if self.signed else fmt.upper())))
+        return fmt if self.signed else fmt.upper()
 
-    @property
-    def signed(self):
-        return self.minimum < 0
 
-    @property
-    def writable(self):
-        return 'W' in self.access
+class ItemBlock:
+    """Several items of one layout read, or set, with one struct call: the firmware's and the
+    bus's per-cycle paths (20 servos x 4 items every 8 ms). ``get`` returns the values in the
+    order of ``names``; ``set`` (the firmware's update, ranges enforced as by
+    ``ControlTable.set``) needs items that are contiguous in memory."""
+
+    def __init__(self, layout, names):
+        self.names = tuple(names)
+        items = [layout.item(n) for n in self.names]
+        ordered = sorted(items, key=lambda item: item.address)
+        self.start = ordered[0].address
+        fmt, address = '<', self.start
+        for item in ordered:
+            if item.address < address:
+                raise ControlTableError('items %s overlap' % (self.names,))
+            fmt += 'x' * (item.address - address) + item.format_char
+            address = item.address + item.size
+        self.codec = struct.Struct(fmt)
+        self.contiguous = 'x' not in fmt
+        by_address = [self.names.index(item.name) for item in ordered]
+        self._to_names = [by_address.index(i) for i in range(len(self.names))]   # struct order -> names order
+        self._from_names = by_address                                               # names order -> struct order
+        self.bounds = [(item.minimum, item.maximum) for item in items]
+
+    def get(self, table):
+        raw = self.codec.unpack_from(table.memory, self.start)
+        return tuple(raw[i] for i in self._to_names)
+
+    def set_all(self, tables, columns):
+        """Set the items of every table: ``columns`` has one integer array per name (one value
+        per table), each clipped to its item's range."""
+        if not self.contiguous:
+            raise ControlTableError('items %s are not contiguous: set them one by one' % (self.names,))
+        clipped = [np.clip(np.asarray(columns[i], dtype=np.int64), *self.bounds[i]).tolist() for i in self._from_names]
+        pack, start = self.codec.pack_into, self.start
+        for table, values in zip(tables, zip(*clipped)):
+            pack(table.memory, start, *values)
 
 
 class ControlTableLayout:

@@ -13,6 +13,9 @@ the firmware's behaviour from the next firmware period, as on the servo.
 """
 import numpy as np
 
+from op3_manager.hardware.control_table import ItemBlock
+
+PRESENT_ITEMS = ('present_position', 'present_velocity', 'present_current', 'present_pwm')
 POSITION_MODE = 3
 VELOCITY_MODE = 1
 CURRENT_MODE = 0
@@ -54,6 +57,7 @@ class ServoBank:
         self._ticks_per_rad = 1.0 / self.rad_per_tick
         self._arrays = {}
         self._refresh_all()
+        self._present_block = ItemBlock(self.tables[0].layout, PRESENT_ITEMS)
         for i, table in enumerate(self.tables):
             table.listeners.append(lambda item, i=i: self._refresh(i, item.name))
 
@@ -82,6 +86,9 @@ class ServoBank:
                                      self.tau_stall)
         self._tau_floor = -self._tau_limit
         self._driving = ((a['torque_enable'] > 0) & (a['hardware_error_status'] == 0)).astype(float)
+        # the common case's shortcuts (x * 1 and x + 0 * I are x): every servo driving, no I gain
+        self._all_driving = bool(np.all(self._driving == 1.0))
+        self._any_i_gain = bool(np.any(self._kpi != 0.0))
         self._all_position_mode = bool(np.all(a['operating_mode'] == POSITION_MODE))
 
     def _refresh(self, i, item_name):
@@ -132,7 +139,10 @@ class ServoBank:
         self.integral += error
         derivative = error - self.prev_error
         self.prev_error = error
-        pwm_cmd = self._kpp * error + self._kpi * self.integral + self._kpd * derivative
+        if self._any_i_gain:
+            pwm_cmd = self._kpp * error + self._kpi * self.integral + self._kpd * derivative
+        else:
+            pwm_cmd = self._kpp * error + self._kpd * derivative
         if not self._all_position_mode:
             # velocity mode: PI on the speed error in velocity units (the firmware's velocity loop)
             vel_error = a['goal_velocity'] - velocity / self.rad_s_per_vel_unit
@@ -145,14 +155,18 @@ class ServoBank:
             # current mode: the goal current (signed units) sets the torque directly
             current_torque = a['goal_current'] * self.current_unit / self.i_stall * self.tau_stall
             torque = np.where(a['operating_mode'] == CURRENT_MODE, current_torque, torque)
-        torque = np.minimum(np.maximum(torque, self._tau_floor), self._tau_limit) * self._driving
+        torque = np.minimum(np.maximum(torque, self._tau_floor), self._tau_limit)
+        if not self._all_driving:
+            torque = torque * self._driving
         self.torque = torque
         self._overload_watch(pwm_cmd)
         friction = self.viscous * velocity + self.coulomb * np.tanh(velocity / self.coulomb_speed)
         return torque - friction
 
     def _overload_watch(self, pwm_cmd):
-        at_limit = self._driving * (np.abs(pwm_cmd) >= self._overload_pwm)
+        at_limit = np.abs(pwm_cmd) >= self._overload_pwm
+        if not self._all_driving:
+            at_limit = self._driving * at_limit
         self.at_limit_time = (self.at_limit_time + self.period) * at_limit
         if self.at_limit_time.max() <= self.overload_time:
             return
@@ -165,11 +179,6 @@ class ServoBank:
         self.present_ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
         current = self.torque / self.tau_stall * self.i_stall / self.current_unit
         vel_units = velocity / self.rad_s_per_vel_unit
-        # int() truncates toward zero, as the firmware's conversion does
-        rows = zip(self.tables, self.present_ticks.astype(int).tolist(), vel_units.astype(int).tolist(),
-                   current.astype(int).tolist(), self.pwm.astype(int).tolist())
-        for table, ticks, vel, amps, pwm in rows:
-            table.set('present_position', ticks)
-            table.set('present_velocity', vel)
-            table.set('present_current', amps)
-            table.set('present_pwm', pwm)
+        # astype truncates toward zero, as the firmware's conversion does
+        self._present_block.set_all(self.tables, [self.present_ticks.astype(np.int64), vel_units.astype(np.int64),
+                                                  current.astype(np.int64), self.pwm.astype(np.int64)])

@@ -120,6 +120,7 @@ class PyBulletWorld(JointBackend):
         pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         self.time = 0.0
         self._last_imu_velocity = np.zeros(3)
+        self._imu_state = (None, None)
         self.specific_force = np.array([0.0, 0.0, float(self.cfg['gravity'])])
 
     # ----------------------------------------------------------------- JointBackend
@@ -145,6 +146,7 @@ class PyBulletWorld(JointBackend):
     def end_cycle(self, cycle_dt):
         """Refresh the accelerometer from the IMU link's velocity change over the cycle."""
         state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
+        self._imu_state = (self.time, state)  # what imu() reads until the next substep
         velocity = np.asarray(state[6])
         accel = (velocity - self._last_imu_velocity) / cycle_dt
         self._last_imu_velocity = velocity
@@ -162,7 +164,9 @@ class PyBulletWorld(JointBackend):
     def imu(self):
         """OpenCR-like IMU: orientation (x, y, z, w) of imu_link in world, gyro (rad/s) and
         specific force (m/s^2) in imu_link axes, with the configured noise and bias."""
-        state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
+        at, state = self._imu_state
+        if at != self.time:
+            state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
         rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         gyro = rot.T @ np.asarray(state[7]) + self.gyro_bias
         acc = self.specific_force.copy()
@@ -202,47 +206,65 @@ class PyBulletWorld(JointBackend):
     def contacts(self):
         """Robot-ground contact points: list of (link name, world point, normal force N, force
         vector N acting on the robot)."""
-        points = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
-        if not points:
-            return []
-        names = self._link_names
+        names, points, normal, forces = self._ground_contacts()
+        return [(name, points[i], float(normal[i]), forces[i]) for i, name in enumerate(names)]
+
+    def _ground_contacts(self):
+        """The contact points as arrays: link names, points (n, 3) on the robot, normal forces
+        (n,) and force vectors (n, 3) on the robot, world frame."""
+        found = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
+        if not found:
+            return [], np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
+        names = [self._link_names.get(cp[3], str(cp[3])) for cp in found]
         # per point: normal force, the normal (on the plane, towards the robot), the two
         # friction forces and their directions, the point on the robot
-        rows = np.array([(cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6] for cp in points])
+        rows = np.array([(cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6] for cp in found])
         forces = rows[:, 0:1] * rows[:, 1:4] + rows[:, 4:5] * rows[:, 5:8] + rows[:, 8:9] * rows[:, 9:12]
-        return [(names.get(cp[3], str(cp[3])), rows[i, 12:15], float(cp[9]), forces[i]) for i, cp in enumerate(points)]
+        return names, rows[:, 12:15], rows[:, 0], forces
+
+    @staticmethod
+    def _arrays_of(contacts):
+        if not contacts:
+            return [], np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
+        return ([c[0] for c in contacts], np.array([c[1] for c in contacts], dtype=float),
+                np.array([c[2] for c in contacts], dtype=float), np.array([c[3] for c in contacts], dtype=float))
 
     def foot_wrenches(self, contacts=None):
         """Per foot: total force (N, world), and centre of pressure (world point) or None."""
-        contacts = self.contacts() if contacts is None else contacts
+        arrays = self._ground_contacts() if contacts is None else self._arrays_of(contacts)
+        return self._foot_wrenches(*arrays)
+
+    def _foot_wrenches(self, names, points, normal, forces):
         out = {}
-        for side, link_index in self.foot_links.items():
-            link = self.model.foot_links[side]
-            pts = [(p, fn, f) for name, p, fn, f in contacts if name == link]
-            total = sum((f for _, _, f in pts), np.zeros(3))
-            fz = sum(fn for _, fn, _ in pts)
-            cop = sum((fn * p for p, fn, _ in pts), np.zeros(3)) / fz if fz > 1e-9 else None
-            out[side] = {'force': total, 'normal_force': fz, 'cop': cop}
+        for side, link in self.model.foot_links.items():
+            mask = np.array([name == link for name in names], dtype=bool)
+            fz = float(normal[mask].sum())
+            cop = normal[mask] @ points[mask] / fz if fz > 1e-9 else None
+            out[side] = {'force': forces[mask].sum(axis=0), 'normal_force': fz, 'cop': cop}
         return out
 
     def zmp(self, contacts=None):
         """The ZMP (world x, y) from the ground contact forces, or None in flight."""
-        contacts = self.contacts() if contacts is None else contacts
-        fz = sum(c[2] for c in contacts)
+        _, points, normal, _ = self._ground_contacts() if contacts is None else self._arrays_of(contacts)
+        return self._zmp(points, normal)
+
+    @staticmethod
+    def _zmp(points, normal):
+        fz = normal.sum()
         if fz <= 1e-9:
             return None
-        return sum((c[2] * c[1] for c in contacts), np.zeros(3))[:2] / fz
+        return (normal @ points)[:2] / fz
 
     def non_sole_ground_contacts(self, contacts=None):
         """Names of links other than the feet that touch the ground."""
-        contacts = self.contacts() if contacts is None else contacts
+        names = self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts]
         feet = set(self.model.foot_links.values())
-        return sorted({name for name, _, _, _ in contacts if name not in feet})
+        return sorted({name for name in names if name not in feet})
 
     def ground_truth(self):
         """One cycle's ground truth (world frame, SI units). The links' poses come from one
         forward-kinematics query of all links."""
-        contacts = self.contacts()
+        names, points, normal, forces = self._ground_contacts()
         client = self.client
         pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
         states = pybullet.getLinkStates(self.body, self._link_ids, computeForwardKinematics=1, physicsClientId=client)
@@ -250,16 +272,17 @@ class PyBulletWorld(JointBackend):
         for side, link in self.model.sole_links.items():
             state = states[self.link_index[link]]
             soles[side] = _pose(state[4], state[5])
-        com = self._masses @ np.vstack([pos] + [s[0] for s in states]) / self._masses.sum()
+        com = self._masses @ np.array([pos] + [s[0] for s in states]) / self._masses.sum()
+        feet = set(self.model.foot_links.values())
         return {
             'time': self.time,
             'torso_pose': _pose(pos, orn) @ self._base_from_inertial,
             'torso_twist': self.torso_twist(),
             'sole_poses': {side: soles[side] for side in ('left', 'right')},
-            'feet': self.foot_wrenches(contacts),
-            'zmp': self.zmp(contacts),
-            'non_sole_contacts': self.non_sole_ground_contacts(contacts),
-            'normal_force': sum(c[2] for c in contacts),
+            'feet': self._foot_wrenches(names, points, normal, forces),
+            'zmp': self._zmp(points, normal),
+            'non_sole_contacts': sorted({name for name in names if name not in feet}),
+            'normal_force': float(normal.sum()),
             'com': com,
         }
 
