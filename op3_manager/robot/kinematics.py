@@ -143,23 +143,29 @@ class Kinematics:
         self.support_mask = {'left': np.arange(12) < 6, 'right': np.arange(12) >= 6}
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
-        self._frames_key, self._frames = None, None
-        self._task_key, self._task = None, None
+        self._frames_kept, self._tasks_kept = {}, {}  # the last results, by joints (and support)
 
     # ------------------------------------------------------------------ forward kinematics
     def frames(self, q):
         """(n_links, 4, 4) frame of every link in the base frame, for joint vector q (rad).
-        Read-only: the last result is kept and given again for the same q (a cycle asks for
+        Read-only: the last results are kept and given again for the same q (a cycle asks for
         the measured joints' frames several times: the walking module, the kinematic control,
         the odometry)."""
         q = np.asarray(q, dtype=float)
         key = q.tobytes()
-        if key == self._frames_key:
-            return self._frames
-        out = self._compute_frames(q)
-        out.flags.writeable = False
-        self._frames_key, self._frames = key, out
+        out = self._frames_kept.get(key)
+        if out is None:
+            out = self._compute_frames(q)
+            out.flags.writeable = False
+            self._keep(self._frames_kept, key, out)
         return out
+
+    KEPT = 4  # results kept per kind: a walking cycle asks for the measured, commanded and task joints'
+
+    def _keep(self, kept, key, value):
+        kept[key] = value
+        if len(kept) > self.KEPT:
+            del kept[next(iter(kept))]  # the oldest
 
     def _compute_frames(self, q):
         theta = np.zeros(len(self.link_names))
@@ -196,16 +202,16 @@ class Kinematics:
     def support_task(self, q, support, frames=None):
         """Task quantities and their 12x12 Jacobian in the frame of the support sole
         ('left' or 'right'); the other sole is the swing sole. Read-only, and kept for the
-        same q and support as the last call (as ``frames``)."""
+        same q and support as one of the last calls (as ``frames``)."""
         q = np.asarray(q, dtype=float)
         key = (q.tobytes(), support)
-        if key == self._task_key:
-            return self._task
-        task = self._compute_support_task(q, support, self.frames(q) if frames is None else frames)
-        for value in vars(task).values():
-            if isinstance(value, np.ndarray):
-                value.flags.writeable = False
-        self._task_key, self._task = key, task
+        task = self._tasks_kept.get(key)
+        if task is None:
+            task = self._compute_support_task(q, support, self.frames(q) if frames is None else frames)
+            for value in vars(task).values():
+                if isinstance(value, np.ndarray):
+                    value.flags.writeable = False
+            self._keep(self._tasks_kept, key, task)
         return task
 
     def _compute_support_task(self, q, support, frames):

@@ -1,4 +1,6 @@
 """Support polygons on flat ground: pure 2D geometry in the world x-y plane (metres)."""
+import math
+
 import numpy as np
 
 
@@ -32,18 +34,25 @@ def convex_hull(points):
 
 
 def support_polygon(sole_poses, sole_size):
-    """Convex hull of the soles in contact (a list of 4x4 world poses)."""
+    """Convex hull of the soles in contact (a list of 4x4 world poses); one sole's rectangle
+    as it is (sole_corners gives it counter-clockwise for a sole facing up)."""
+    if len(sole_poses) == 1 and np.asarray(sole_poses[0])[2, 2] > 0.0:
+        return sole_corners(sole_poses[0], sole_size)
     return convex_hull(np.vstack([sole_corners(p, sole_size) for p in sole_poses]))
 
 
 def signed_distance(polygon, point):
     """Distance (m) from point to the polygon's boundary: negative inside, positive outside.
-    ``polygon``: (n, 2) counter-clockwise vertices (as convex_hull gives them)."""
-    a = np.asarray(polygon, dtype=float)
-    ab = np.roll(a, -1, axis=0) - a          # each edge, from its vertex to the next
-    ap = np.asarray(point, dtype=float)[:2] - a
-    inside = bool(np.all(ab[:, 0] * ap[:, 1] - ab[:, 1] * ap[:, 0] >= 0.0))
-    t = np.clip(np.einsum('ij,ij->i', ap, ab) / np.maximum(np.einsum('ij,ij->i', ab, ab), 1e-18), 0.0, 1.0)
-    offsets = ap - t[:, None] * ab           # from the nearest point of each edge to the point
-    best = float(np.sqrt(np.einsum('ij,ij->i', offsets, offsets).min()))
+    ``polygon``: (n, 2) counter-clockwise vertices (as convex_hull gives them). Plain floats:
+    for the 4 to 8 vertices of a support polygon numpy's per-call cost would dominate."""
+    vertices = [(float(x), float(y)) for x, y in np.asarray(polygon, dtype=float)[:, :2]]
+    px, py = float(point[0]), float(point[1])
+    inside = True
+    best = math.inf
+    for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1]):
+        abx, aby, apx, apy = bx - ax, by - ay, px - ax, py - ay
+        if abx * apy - aby * apx < 0.0:
+            inside = False
+        t = min(1.0, max(0.0, (apx * abx + apy * aby) / max(abx * abx + aby * aby, 1e-18)))
+        best = min(best, math.hypot(apx - t * abx, apy - t * aby))
     return -best if inside else best
