@@ -1,10 +1,16 @@
 """Benchmark: simulated seconds per wall second of the OP3 in PyBullet, 20 XM430-W350 servo
 models at 1 kHz, holding the init pose; with the bus model (queue, pipeline, sampling) and
-without it (firmware + physics only). Target: at least 10x real time headless."""
+without it (firmware + physics only), with PyBullet's own share of the time; and the hardware
+process (one cycle ahead, with the IMU and ground-truth reply a lockstep manager reads) driven
+by a manager that does nothing else: the fastest a lockstep run of the node can go here.
+Target: at least 10x real time headless."""
+import os
 import time
 
+import numpy as np
+
 from common import write_result
-from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
 from op3_manager.robot.model import RobotModel
 
 SIM_SECONDS = 10.0
@@ -13,11 +19,19 @@ TARGET_RTF = 10.0
 
 
 def real_time_factor(model, use_bus):
+    """(real-time factor, wall s per cycle, PyBullet's step s per cycle)."""
     hw = build_hardware(model, load_hardware_config())
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: 2048 for n in model.joint_names}
     for name, table in hw.servos.tables.items():
         goals[name] = table.get('goal_position')
+    step, stepped = hw.world.substep, [0.0]
+
+    def timed_step():
+        start = time.perf_counter()
+        step()
+        stepped[0] += time.perf_counter() - start
+    hw.world.substep = timed_step
     t0 = time.perf_counter()
     for _ in range(cycles):
         if use_bus:
@@ -28,18 +42,45 @@ def real_time_factor(model, use_bus):
             hw.servos.run_cycle(CYCLE)
     wall = time.perf_counter() - t0
     hw.close()
-    return SIM_SECONDS / wall, wall / cycles
+    return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles
+
+
+def process_ceiling(model):
+    """The hardware process driven by a manager that only reads, writes the goals back and asks
+    for the next cycle: (real-time factor, wall s per cycle, the process's own s per cycle)."""
+    hw = build_hardware_process(model, load_hardware_config())
+    cycles = int(SIM_SECONDS / CYCLE)
+    goals = {n: v['present_position'] for n, v in hw.bus.bulk_read().values.items()}
+    own = []
+    t0 = time.perf_counter()
+    for _ in range(cycles):
+        hw.bus.bulk_read()
+        hw.world.imu()
+        hw.bus.sync_write('goal_position', goals)
+        hw.bus.cycle(CYCLE)
+        if hw.compute_time() is not None:
+            own.append(hw.compute_time())
+    wall = time.perf_counter() - t0
+    hw.close()
+    return SIM_SECONDS / wall, wall / cycles, float(np.mean(own))
 
 
 def main():
+    os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')  # as the node runs (the process inherits it)
     model = RobotModel.load()
-    with_bus, per_cycle_bus = real_time_factor(model, True)
-    without_bus, per_cycle_raw = real_time_factor(model, False)
+    with_bus, per_cycle_bus, physics_bus = real_time_factor(model, True)
+    without_bus, per_cycle_raw, physics_raw = real_time_factor(model, False)
+    ceiling, per_cycle_process, own_process = process_ceiling(model)
     write_result('simulation', {
         'simulated_seconds': SIM_SECONDS,
         'physics_hz': 1.0 / load_hardware_config()['world']['physics_dt'],
-        'with_bus': {'real_time_factor': with_bus, 'wall_ms_per_8ms_cycle': per_cycle_bus * 1e3},
-        'without_bus': {'real_time_factor': without_bus, 'wall_ms_per_8ms_cycle': per_cycle_raw * 1e3},
+        'with_bus': {'real_time_factor': with_bus, 'wall_ms_per_8ms_cycle': per_cycle_bus * 1e3,
+                     'pybullet_step_ms_per_cycle': physics_bus * 1e3},
+        'without_bus': {'real_time_factor': without_bus, 'wall_ms_per_8ms_cycle': per_cycle_raw * 1e3,
+                        'pybullet_step_ms_per_cycle': physics_raw * 1e3},
+        'hardware_process_with_a_do_nothing_manager': {
+            'real_time_factor': ceiling, 'wall_ms_per_8ms_cycle': per_cycle_process * 1e3,
+            'process_own_ms_per_cycle': own_process * 1e3},
         'target_real_time_factor': TARGET_RTF,
         'meets_target': min(with_bus, without_bus) >= TARGET_RTF,
     })
