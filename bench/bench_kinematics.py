@@ -1,6 +1,9 @@
 """Benchmark: one control cycle's kinematics (FK of all links + stacked 12x12 Jacobian in the
-support sole's frame + one damped-least-squares step), p50/p99 in microseconds.
-Target: p50 under 150 us."""
+support sole's frame + one damped-least-squares step), p50/p99 in microseconds, each call on
+joints it has not seen in its last calls (Kinematics keeps its last few results; a cycle's
+first call for the measured joints always computes). Target: p50 under 150 us."""
+import itertools
+
 import numpy as np
 
 from common import percentiles_us, time_calls, write_result
@@ -16,19 +19,21 @@ def main():
     kin = Kinematics(model)
     leg = np.array([model.joint_index[n] for n in model.leg_joints])
     lo, hi = model.lower_limits(model.leg_joints), model.upper_limits(model.leg_joints)
-    q = model.init_pose() * 0.5
+    rng = np.random.default_rng(0)
+    poses = itertools.cycle(model.init_pose() * 0.5 + rng.normal(0.0, 0.01, (997, len(model.joint_names))))
     gains = np.full(12, 50.0)
     eye = np.eye(3)
 
     def cycle():
+        q = next(poses)
         task = kin.support_task(q, 'left')
         err = np.concatenate([-task.com * 0.01, rotation_error(eye, task.torso_rotation),
                               -task.swing_pose[:3, 3] * 0.01, rotation_error(eye, task.swing_pose[:3, :3])])
         return dls_step(task.jacobian, np.zeros(12), err, gains, q[leg], lo, hi, 0.008, 1e-3)
 
     stages = {
-        'fk_all_links': percentiles_us(time_calls(lambda: kin.frames(q), 5000)),
-        'support_task_with_fk': percentiles_us(time_calls(lambda: kin.support_task(q, 'left'), 5000)),
+        'fk_all_links': percentiles_us(time_calls(lambda: kin.frames(next(poses)), 5000)),
+        'support_task_with_fk': percentiles_us(time_calls(lambda: kin.support_task(next(poses), 'left'), 5000)),
         'cycle_fk_jacobian_dls': percentiles_us(time_calls(cycle, 5000)),
     }
     p50 = stages['cycle_fk_jacobian_dls']['p50_us']
