@@ -43,8 +43,8 @@ class Item:
 class ItemBlock:
     """Several items of one layout read, or set, with one struct call: the firmware's and the
     bus's per-cycle paths (20 servos x 4 items every 8 ms). ``get`` returns the values in the
-    order of ``names``; ``set`` (the firmware's update, ranges enforced as by
-    ``ControlTable.set``) needs items that are contiguous in memory."""
+    order of ``names``; ``set_all`` (the firmware's update of every servo, ranges enforced as
+    by ``ControlTable.set``) needs items that are contiguous in memory."""
 
     def __init__(self, layout, names):
         self.names = tuple(names)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout
+from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout, ItemBlock
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.hardware.robot import load_device
 from op3_manager.hardware.units import Units
@@ -65,6 +65,24 @@ def test_control_table_by_name_and_address(device):
         table.write('turbo', 1)
     table.write('goal_position', -5)  # signed items round-trip negative values
     assert table.get('goal_position') == -5
+
+
+def test_item_blocks_read_and_set_as_the_items_do(device):
+    layout = ControlTableLayout(device['control_table'])
+    tables = [ControlTable(layout, {'ID': i}) for i in (1, 2)]
+    tables[1].write('position_p_gain', 1234)
+    reads = ItemBlock(layout, ['present_position', 'position_p_gain', 'position_d_gain'])  # with gaps
+    assert not reads.contiguous
+    assert reads.get(tables[1]) == (tables[1].get('present_position'), 1234, tables[1].get('position_d_gain'))
+    present = ItemBlock(layout, ['present_position', 'present_velocity', 'present_current', 'present_pwm'])
+    assert present.contiguous
+    present.set_all(tables, [[3000, -7], [5, 2000], [-40, 0], [100, -900]])   # 2000 and -900 beyond range
+    expected = [(3000, 5, -40, 100), (-7, 1023, 0, -885)]
+    for table, values in zip(tables, expected):
+        assert present.get(table) == values
+        assert tuple(table.get(n) for n in present.names) == values
+    with pytest.raises(ControlTableError, match='contiguous'):
+        reads.set_all(tables, [[0, 0], [0, 0], [0, 0]])
 
 
 def test_eeprom_write_refused_with_torque_on(device, model):
