@@ -6,8 +6,9 @@ k+1. So the hardware process simulates cycle k as soon as it has cycle k-1's wri
 the manager's request for cycle k arrives: it answers that request at once and goes on with
 cycle k+1 while the manager publishes and computes cycle k+1's goals. A cycle of the pair
 costs the longer of the two sides' work, not their sum; what the manager reads is, to the
-bit, what the hardware in its own process would give (test_hardware.py checks it). Forwarded
-world calls (a push) act from the first cycle not yet simulated, one later than in process.
+bit, what the same hardware in the manager's process gives (test_hardware.py checks it).
+Forwarded world calls (a push) act from the first cycle not yet simulated: one cycle later
+than in the manager's process.
 
 ``HardwareProcess`` offers what the manager uses of ``Hardware`` (a ``bus`` with bulk_read,
 sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``servos.units``; a
