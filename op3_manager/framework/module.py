@@ -59,6 +59,16 @@ class MotionModule:
         self.robot = None
         self._statuses = []
         self._requests = []
+        self.peers = {}  # the controller's modules, set by the controller (read only)
+
+    def peer(self, name):
+        """Another module of the controller by name (to ask whether it runs), or None."""
+        return self.peers.get(name)
+
+    def peer_running(self, name):
+        """Whether the module ``name`` exists and still runs a motion."""
+        module = self.peers.get(name)
+        return module is not None and module.is_running()
 
     def initialize(self, control_cycle_ms, robot):
         """Called once before the first cycle; control_cycle_ms in milliseconds."""

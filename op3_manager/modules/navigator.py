@@ -124,18 +124,16 @@ class NavigatorModule(MotionModule):
 
     # ----------------------------------------------------------------- the cycle
     def _walker(self):
-        return getattr(self, 'peers', {}).get(self.names['walk'])
+        return self.peer(self.names['walk'])
 
     def _running(self, key):
-        module = getattr(self, 'peers', {}).get(self.names[key])
-        return module is not None and module.is_running()
+        return self.peer_running(self.names[key])
 
     def _posture(self):
         """'standing', 'sitting' (the init squat or after a sit) or 'moving', from who drives
         the legs and whether it still runs."""
         owner = self.owner_of(self.leg_joint)
-        module = getattr(self, 'peers', {}).get(owner)
-        if module is not None and module.is_running():
+        if self.peer_running(owner):
             return 'moving'           # the base module's init pose, a stand, a walk or a sit under way
         if owner in (self.names['stand'], self.names['walk']):
             return 'standing'

@@ -63,6 +63,5 @@ class SequencerModule(MotionModule):
             self.publish_status(STATUS_INFO, 'sequence: complete at %.2f s' % t)
 
     def walker_running(self):
-        """Whether the walking module still walks (``peers`` is set by the controller)."""
-        module = getattr(self, 'peers', {}).get(self.names['walk'])
-        return bool(module is not None and module.is_running())
+        """Whether the walking module still walks."""
+        return self.peer_running(self.names['walk'])
