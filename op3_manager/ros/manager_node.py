@@ -310,10 +310,8 @@ class ManagerNode:
         self.truth_pub['soles'].publish(pose_array(world, stamp, [truth['sole_poses']['left'], truth['sole_poses']['right']]))
         if truth['zmp'] is not None:
             self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
-        walker = self.controller.modules.get('walking_module')
-        if walker is not None and walker.plan is not None and walker.log:
+        if plan is not None and walker.log:
             t, zmp_ref, zmp, com_ref, phase, step = walker.log[-1]
-            odom = self.ros_cfg['odom_frame_id']
             self.truth_pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
             self.truth_pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
             self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *com_ref))

@@ -16,7 +16,8 @@ from nav_msgs.msg import Odometry
 
 from op3_manager.modules.navigator import ACTIVE, NavigationGoal
 from op3_manager.msg import WalkToAction, WalkToFeedback, WalkToResult
-from op3_manager.robot.kinematics import inverse_transform, quaternion_from_matrix, wrap_angle
+from op3_manager.robot.kinematics import (inverse_transform, matrix_from_quaternion, quaternion_from_matrix,
+                                          rotation_error, wrap_angle, yaw_of)
 
 RELATIVE_FRAME = 'base_footprint'
 
@@ -34,7 +35,7 @@ def navigation_goal(pose_stamped, odom_frame, sit_at_end=False):
     norm = math.sqrt(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2)
     if abs(norm - 1.0) > 1e-2:
         raise ValueError('the goal orientation is not a unit quaternion (norm %.4f)' % norm)
-    yaw = math.atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y ** 2 + o.z ** 2))
+    yaw = yaw_of(matrix_from_quaternion([o.x, o.y, o.z, o.w]))
     return NavigationGoal(float(p.x), float(p.y), yaw, 'odom' if frame == odom_frame else 'stance', bool(sit_at_end))
 
 
@@ -156,7 +157,7 @@ class NavigationInterface:
             dt = t - self._last_odom[0]
             delta = inverse_transform(self._last_odom[1]) @ pose
             linear = delta[:3, 3] / dt
-            angle = np.array([delta[2, 1] - delta[1, 2], delta[0, 2] - delta[2, 0], delta[1, 0] - delta[0, 1]]) / (2 * dt)
+            angle = rotation_error(delta[:3, :3], np.eye(3)) / dt
             v, w = msg.twist.twist.linear, msg.twist.twist.angular
             v.x, v.y, v.z = (float(a) for a in linear)
             w.x, w.y, w.z = (float(a) for a in angle)
