@@ -116,11 +116,11 @@ class Manager:
         stages['hardware'] = t2 - t1
         stages['publish'] = t3 - t2
         stages['cycle'] = t3 - t0
-        simulated = getattr(self.hardware, 'compute_time', None)
-        if simulated is not None and simulated() is not None:
-            # the hardware process's own time for the cycle just read: with the manager's
-            # 'cycle' it says which side sets the pace of a lockstep run
-            stages['simulation'] = simulated()
+        # the hardware process's own time for the cycle just read: with the manager's 'cycle'
+        # it says which side sets the pace of a lockstep run (in-process hardware has none)
+        simulated = self.hardware.compute_time() if hasattr(self.hardware, 'compute_time') else None
+        if simulated is not None:
+            stages['simulation'] = simulated
             stages['simulation_wait'] = waited
         self.last_stages = stages
         self.stats.record(timing, stages, self.controller.module_times, self.hardware.bus.stats.last_cycle_bus_time)
