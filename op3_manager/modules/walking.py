@@ -44,6 +44,7 @@ class WalkingModule(MotionModule):
         self.servo_gains = c.get('servo_gains')
         self.limits = StepLimits.from_config(c['planner'])
         self.plan = None
+        self.finished_plan = None  # the last walk's plan once it is done
         self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
         # odometry's feet: side -> 4x4 odom pose of each sole, each landing measured (leg chain and
         # IMU yaw) whatever feet the controller works from; kept from walk to walk
@@ -145,7 +146,7 @@ class WalkingModule(MotionModule):
 
     def progress(self):
         """(steps done, steps planned) of the walk under way or the last one."""
-        plan = self.plan or getattr(self, 'finished_plan', None)
+        plan = self.plan or self.finished_plan
         if plan is None:
             return 0, 0
         if self.plan is None:

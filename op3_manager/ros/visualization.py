@@ -75,7 +75,7 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
             line.points = [_point(p) for p in list(hull) + [hull[0]]]
             markers.append(line)
     markers += footstep_boxes('landed', world, stamp, landed_world, sole_size)
-    plan = None if walker is None else (walker.plan or getattr(walker, 'finished_plan', None))
+    plan = None if walker is None else (walker.plan or walker.finished_plan)
     if plan is not None:
         markers += footstep_boxes('planned', odom, stamp, [s.pose() for s in plan.steps], sole_size)
     if walker is not None and walker.plan is not None and walker.log:
