@@ -257,7 +257,9 @@ class PyBulletWorld(JointBackend):
 
     def non_sole_ground_contacts(self, contacts=None):
         """Names of links other than the feet that touch the ground."""
-        names = self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts]
+        return self._non_sole(self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts])
+
+    def _non_sole(self, names):
         feet = set(self.model.foot_links.values())
         return sorted({name for name in names if name not in feet})
 
@@ -273,7 +275,6 @@ class PyBulletWorld(JointBackend):
             state = states[self.link_index[link]]
             soles[side] = _pose(state[4], state[5])
         com = self._masses @ np.array([pos] + [s[0] for s in states]) / self._masses.sum()
-        feet = set(self.model.foot_links.values())
         return {
             'time': self.time,
             'torso_pose': _pose(pos, orn) @ self._base_from_inertial,
@@ -281,7 +282,7 @@ class PyBulletWorld(JointBackend):
             'sole_poses': {side: soles[side] for side in ('left', 'right')},
             'feet': self._foot_wrenches(names, points, normal, forces),
             'zmp': self._zmp(points, normal),
-            'non_sole_contacts': sorted({name for name in names if name not in feet}),
+            'non_sole_contacts': self._non_sole(names),
             'normal_force': float(normal.sum()),
             'com': com,
         }
