@@ -28,18 +28,16 @@ from geometry_msgs.msg import PoseArray, PoseStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToGoal
+from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
+from op3_manager.robot.kinematics import matrix_from_quaternion, wrap_angle, yaw_of
 from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
+from op3_manager.tools.walk_to import goal_message
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
 
 
 def _yaw(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y ** 2 + q.z ** 2))
-
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+    return yaw_of(matrix_from_quaternion([q.x, q.y, q.z, q.w]))
 
 
 def stance(soles_msg):
@@ -52,23 +50,21 @@ def stance(soles_msg):
 
 def compose(base, rel):
     c, s = math.cos(base[2]), math.sin(base[2])
-    return np.array([base[0] + c * rel[0] - s * rel[1], base[1] + s * rel[0] + c * rel[1], _wrap(base[2] + rel[2])])
+    return np.array([base[0] + c * rel[0] - s * rel[1], base[1] + s * rel[0] + c * rel[1], wrap_angle(base[2] + rel[2])])
 
 
 def relative(base, pose):
     c, s = math.cos(base[2]), math.sin(base[2])
     d = pose[:2] - base[:2]
-    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], _wrap(pose[2] - base[2])])
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], wrap_angle(pose[2] - base[2])])
 
 
 def goal_msg(x, y, yaw_deg, frame='base_footprint', qw=None):
-    goal = WalkToGoal()
-    pose = PoseStamped()
-    pose.header.frame_id = frame
-    pose.pose.position.x, pose.pose.position.y = x, y
-    half = math.radians(yaw_deg) / 2.0
-    pose.pose.orientation.z, pose.pose.orientation.w = math.sin(half), math.cos(half) if qw is None else qw
-    goal.target_pose = pose
+    """walk_to's goal, relative to the feet, in another frame or with a spoiled quaternion."""
+    goal = goal_message(x, y, yaw_deg, relative=True, sit=False)
+    goal.target_pose.header.frame_id = frame
+    if qw is not None:
+        goal.target_pose.pose.orientation.w = qw
     return goal
 
 
@@ -103,7 +99,7 @@ class NavigationGoal(NavigationBase):
         end, _ = stance(cls.soles.last())
         cls.expected = compose(start, (gx, gy, math.radians(gyaw)))
         cls.true_rel = relative(start, end)
-        cls.error = (float(np.hypot(*(end[:2] - cls.expected[:2]))), abs(math.degrees(_wrap(end[2] - cls.expected[2]))))
+        cls.error = (float(np.hypot(*(end[:2] - cls.expected[:2]))), abs(math.degrees(wrap_angle(end[2] - cls.expected[2]))))
         cls.verdicts = json.loads(cls.balance.last().data)
         # odom was fixed (by the manager, at start-up) where the feet stood when the goal came
         r = cls.result
