@@ -12,3 +12,10 @@ evaluation:
   max_sole_tilt_deg: 5.0     # a sole in contact is flat within this
   landing_tolerance: 0.015   # m between a landing and its planned footstep
   distance_tolerance: 0.03   # m between the distance walked and the plan's
+
+# How a real-time run's period is judged from its stamps (op3_manager/evaluation/realtime.py).
+realtime:
+  p50_error: 0.0002          # s: median |period - 8 ms|
+  p99_error: 0.001           # s: p99 |period - 8 ms| (judged where an idle loop meets it)
+  min_cycles_fraction: 0.8   # of the window's cycles: the manager kept cycling
+  period_resolution: 0.000001  # s a period may lose to the stamps' rounding (nanoseconds, as floats)

@@ -7,6 +7,8 @@ manager:
     spin: 0.001              # s of busy-wait before each deadline (absorbs a wake-up up to this late)
     overrun_threshold: 0.0001  # s late that counts as an overrun (ROBOTIS: 0.1 ms)
     overrun_reset: 0.003     # s: the next deadline after an overrun is now + this (ROBOTIS: 3 ms)
+    min_period: 0.0034       # s: no period shorter than the bus's transfer of one cycle (20 servos
+                             # and the OpenCR at 2 Mbps: sync write, bulk read, status packets)
   hardware_process: true     # run the simulated hardware in its own process (overlaps physics)
   ownership_timeout: 3.0     # s to wait for modules that keep running after stop()
   ini_pose_at_start: true    # publish ini_pose once after start, as op3_manager does

@@ -44,10 +44,7 @@ class Manager:
                                      float(manager_cfg.get('ownership_timeout', 3.0)))
         if clock is None:
             if manager_cfg.get('realtime', False):
-                rt = manager_cfg.get('realtime_clock', {})
-                clock = RealTimeClock(period, spin=float(rt.get('spin', 0.0003)),
-                                      overrun_threshold=float(rt.get('overrun_threshold', 0.0001)),
-                                      overrun_reset=float(rt.get('overrun_reset', 0.003)))
+                clock = RealTimeClock.from_config(period, manager_cfg['realtime_clock'])
             else:
                 clock = LockstepClock(period, float(manager_cfg.get('real_time_factor', 0.0)))
         self.clock = clock
@@ -60,7 +57,10 @@ class Manager:
         self.imu = None
         self.cycle_index = 0
         self.now = 0.0
-        self.wake_wall = time.time()
+        # the wall-clock time of the clock's zero: a cycle's stamp is its wake-up as the clock
+        # measured it, not a later reading that a preemption after the wake-up would delay
+        self.wall_origin = time.time() - self.clock.now()
+        self.wake_wall = self.wall_origin
         self.last_stages = {}
 
     def _read_imu(self):
@@ -98,7 +98,7 @@ class Manager:
         as the 'publish' stage. Returns the cycle's CycleTiming."""
         timing = self.clock.wait()
         self.now = timing.now
-        self.wake_wall = time.time()  # the cycle's wake-up, on the wall clock (real-time stamps)
+        self.wake_wall = self.wall_origin + timing.now  # the cycle's wake-up on the wall clock (real-time stamps)
         t0 = time.perf_counter()
         self._run_commands()
         t_wait = time.perf_counter()

@@ -1,24 +1,16 @@
-"""How late this machine wakes an idle loop that sleeps to absolute deadlines (seconds).
+"""How far this machine moves the period of an idle loop that runs the manager's clock (seconds).
 
 The floor under any real-time figure of the manager: on a virtual machine whose vCPU is
 sometimes descheduled for tens of milliseconds, no loop can do better than this.
 """
-import time
-
 import numpy as np
 
+from op3_manager.framework.clock import RealTimeClock
 
-def idle_loop_lateness(period=0.008, cycles=625, spin=0.0003, clock=time.monotonic):
-    """Lateness (s) of each wake-up of an empty loop with the manager's clock policy."""
-    late = np.empty(cycles)
-    deadline = clock() + period
-    for k in range(cycles):
-        remaining = deadline - clock()
-        if remaining > spin:
-            time.sleep(remaining - spin)
-        while clock() < deadline:
-            pass
-        now = clock()
-        late[k] = now - deadline
-        deadline = now + 0.003 if late[k] > 0.0001 else deadline + period
-    return late
+
+def idle_loop_period_error(period=0.008, cycles=625, **clock_settings):
+    """|period - nominal| (s) of each cycle of an empty loop on a RealTimeClock with the
+    manager's settings (spin, overrun_threshold, overrun_reset, min_period)."""
+    clock = RealTimeClock(period, **clock_settings)
+    periods = np.array([clock.wait().period for _ in range(int(cycles))])
+    return np.abs(periods - period)

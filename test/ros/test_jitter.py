@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """rostest node: the real-time manager's period from header stamps of present_joint_states.
 
-Each stamp is the wall time at which a cycle woke up; the period error is |consecutive stamp
-difference - 8 ms|. Prints p50 / p99 / max. The median period error and the absence of catch-up bursts are asserted (the mean period is
-printed: on a machine that stalls, the overrun policy lengthens it). The p99
-bound (1 ms) is asserted when the manager meets it, or when this machine could: an idle loop
-with the same clock policy runs in its own process during the same window, and if the manager
-misses the bound while *that loop's* p99 is over it too (a virtual machine that stalls its
-vCPU), the check is reported as skipped with both figures (the results file records the skip,
-so the closing line counts it), never as passed.
+Each stamp is the wall time at which a cycle woke up (the clock's own reading), so the stamp
+differences are the periods the bus saw. The verdict (op3_manager/evaluation/realtime.py, bounds
+in config/evaluation.yaml ``realtime``): the manager kept cycling, median period error, no period
+shorter than the bus's transfer of a cycle (the clock's ``min_period``), and the p99 period
+error, judged where an idle loop with the same clock, run in its own process during the same
+window, meets the bound; where it does not (a virtual CPU that stalls) the p99 is reported as
+skipped with both figures, never as passed.
+
+~expect: 'pass' (the default manager must meet every bound) or 'miss' (a manager with a module
+that sleeps 6 ms every tenth cycle: the verdict must fail; a judge that passes it is broken).
+~window: seconds of stamps.
 """
 import multiprocessing
 import time
@@ -18,14 +21,10 @@ import numpy as np
 import rospy
 from sensor_msgs.msg import JointState
 
-from op3_manager.framework.platform_jitter import idle_loop_lateness
+from op3_manager import config
+from op3_manager.evaluation.realtime import RealTimeBounds, judge_periods
+from op3_manager.framework.platform_jitter import idle_loop_period_error
 from op3_manager.ros.testing import Collector, run_rostest_case
-
-CYCLE = 0.008
-WINDOW_S = 30.0          # s: 3750 cycles, so that the p99 rests on 37 of them
-P99_LIMIT_S = 0.001
-P50_LIMIT_S = 0.0002
-OVERRUN_RESET_S = 0.003
 
 
 class Jitter(unittest.TestCase):
@@ -33,39 +32,31 @@ class Jitter(unittest.TestCase):
     def setUpClass(cls):
         cls.present = Collector('/robotis/present_joint_states', JointState)
         assert cls.present.wait_count(100, 60.0), 'no present_joint_states'
-        # the idle loop (the manager's clock policy, its busy-wait before each deadline) runs in a
-        # process of its own during the same window, so that the machine's stalls hit both
-        spin = float(rospy.get_param('/op3_manager/manager/realtime_clock/spin', 0.0003))
+        manager = rospy.get_param('/op3_manager/manager')
+        period = float(manager['control_cycle_ms']) / 1e3
+        clock_settings = manager['realtime_clock']
+        window = float(rospy.get_param('~window', 30.0))
+        cls.expect = rospy.get_param('~expect', 'pass')
         with multiprocessing.get_context('spawn').Pool(1) as pool:
-            idle = pool.apply_async(idle_loop_lateness, (CYCLE, int(WINDOW_S / CYCLE)), {'spin': spin})
+            idle = pool.apply_async(idle_loop_period_error, (period, int(window / period)), clock_settings)
             start = cls.present.count()
-            time.sleep(WINDOW_S)
+            time.sleep(window)
             stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
-            cls.idle = idle.get(timeout=10.0 * WINDOW_S)
-        cls.periods = np.diff(stamps)
-        cls.error = np.abs(cls.periods - CYCLE)
-        print('real-time period error over %d cycles: p50 %.3f ms, p99 %.3f ms, max %.3f ms (mean period %.4f ms); '
-              'idle-loop lateness on this machine: p50 %.3f ms, p99 %.3f ms, max %.3f ms'
-              % (len(cls.periods), np.percentile(cls.error, 50) * 1e3, np.percentile(cls.error, 99) * 1e3,
-                 cls.error.max() * 1e3, cls.periods.mean() * 1e3, np.percentile(cls.idle, 50) * 1e3,
-                 np.percentile(cls.idle, 99) * 1e3, cls.idle.max() * 1e3))
+            idle_errors = idle.get(timeout=10.0 * window)
+        bounds = RealTimeBounds.from_config(config.load_yaml('evaluation.yaml')['realtime'])
+        cls.verdict = judge_periods(stamps, idle_errors, period, float(clock_settings['min_period']), window, bounds)
+        print('real-time manager (%s expected): %s; failures: %s'
+              % (cls.expect, cls.verdict.describe(), cls.verdict.failures or 'none'))
 
-    def test_median_period_error(self):
-        self.assertGreater(len(self.periods), 0.8 * WINDOW_S / CYCLE)
-        self.assertLess(np.percentile(self.error, 50), P50_LIMIT_S)
-
-    def test_no_catch_up_burst(self):
-        # after an overrun the ROBOTIS policy sets the next deadline 3 ms after the late wake-up:
-        # no period is shorter than that (less 1 ms of wake-up jitter), never a burst of cycles
-        self.assertGreater(self.periods.min(), OVERRUN_RESET_S - P99_LIMIT_S)
-
-    def test_p99_period_error(self):
-        idle_p99 = np.percentile(self.idle, 99)
-        if np.percentile(self.error, 99) >= P99_LIMIT_S and idle_p99 >= P99_LIMIT_S:
-            self.skipTest('this machine stalls an idle loop by %.2f ms at p99 (the manager: %.2f ms): the 1 ms bound '
-                          'cannot be judged here' % (idle_p99 * 1e3, np.percentile(self.error, 99) * 1e3))
-        self.assertLess(np.percentile(self.error, 99), P99_LIMIT_S)
-
+    def test_verdict(self):
+        v = self.verdict
+        if self.expect == 'pass':
+            self.assertEqual(v.failures, [], v.describe())
+        if not v.failures and not v.p99_judgeable:
+            self.skipTest('this machine moves an idle loop\'s period by %.2f ms at p99 (the manager: %.2f ms): the '
+                          '1 ms bound cannot be judged here' % (1e3 * v.idle_p99_error, 1e3 * v.p99_error))
+        if self.expect == 'miss':
+            self.assertNotEqual(v.failures, [], 'a manager that overruns passed the verdict: ' + v.describe())
 
 if __name__ == '__main__':
     rospy.init_node('test_jitter')

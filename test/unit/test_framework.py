@@ -256,6 +256,77 @@ def test_realtime_clock_overrun_resets_the_deadline():
     assert not after.overrun
 
 
+class FakeTime:
+    """A monotonic clock for RealTimeClock: each reading advances 1 us (so a spin ends); a
+    sleep advances by what it was asked plus the stall queued for it; work() advances too."""
+
+    def __init__(self):
+        self.t = 100.0
+        self.stalls = []
+
+    def clock(self):
+        self.t += 1e-6
+        return self.t
+
+    def sleep(self, seconds):
+        self.t += seconds + (self.stalls.pop(0) if self.stalls else 0.0)
+
+    def work(self, seconds):
+        self.t += seconds
+
+
+def fake_clock(fake, **settings):
+    values = dict(spin=0.001, overrun_threshold=0.0001, overrun_reset=0.003, min_period=0.0034)
+    values.update(settings)
+    return RealTimeClock(CYCLE, clock=fake.clock, sleep=fake.sleep, **values)
+
+
+def test_realtime_clock_a_late_wake_up_moves_the_grid_instead_of_shortening_the_next_period():
+    fake = FakeTime()
+    clock = fake_clock(fake)
+    clock.wait()
+    fake.work(0.0015)
+    fake.stalls.append(0.0073)   # the sleep (due 1 ms before the deadline) ends 6.3 ms after it
+    late = clock.wait()
+    assert late.overrun and late.deadline_error == pytest.approx(0.0063, abs=5e-5)
+    fake.work(0.0015)            # a normal cycle: under the old grid its deadline was 1.7 ms away
+    after = clock.wait()
+    assert after.period == pytest.approx(CYCLE, abs=5e-5) and not after.overrun
+
+
+def test_realtime_clock_no_period_under_the_bus_transfer_whatever_the_machine_does():
+    rng = np.random.default_rng(7)
+    fake = FakeTime()
+    clock = fake_clock(fake)
+    periods = []
+    for _ in range(3000):
+        fake.work(float(rng.choice([0.001, 0.002, 0.0079, 0.0085, 0.012])))
+        if rng.random() < 0.2:
+            fake.stalls.append(float(rng.uniform(0.0, 0.015)))
+        periods.append(clock.wait().period)
+    assert min(periods) >= 0.0034
+    assert np.median(periods) == pytest.approx(CYCLE, abs=1e-4)
+
+
+def test_realtime_clock_an_overrun_moves_the_next_deadline_to_now_plus_the_reset():
+    fake = FakeTime()
+    clock = fake_clock(fake)
+    clock.wait()
+    fake.work(0.010)             # the cycle's work ends 2 ms after its deadline
+    ended = fake.t
+    late = clock.wait()
+    assert late.overrun and fake.t - ended == pytest.approx(0.003, abs=5e-5)
+
+
+def test_realtime_clock_settings_come_from_the_config():
+    from op3_manager import config as cfg
+    settings = cfg.load_yaml('manager.yaml')['manager']['realtime_clock']
+    clock = RealTimeClock.from_config(CYCLE, settings)
+    assert clock.min_period == settings['min_period'] > 0.0
+    with pytest.raises(ValueError, match='min_period'):
+        RealTimeClock.from_config(CYCLE, {k: v for k, v in settings.items() if k != 'min_period'})
+
+
 def test_timing_figures_match_numpys_percentiles():
     from op3_manager.framework.timing import _figures_ms
     rng = np.random.default_rng(3)
