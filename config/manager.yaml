@@ -11,6 +11,9 @@ manager:
                              # and the OpenCR at 2 Mbps: sync write, bulk read, status packets)
   hardware_process: true     # run the simulated hardware in its own process (overlaps physics)
   ownership_timeout: 3.0     # s to wait for modules that keep running after stop()
+  bus_loss_report:           # lost status packets: counted, reported once a window (/robotis/status, /diagnostics)
+    window: 1.0              # s of manager time per report
+    change_ratio: 0.5        # a new STATUS_WARN when the rate moves by more than this fraction of the last one
   ini_pose_at_start: true    # publish ini_pose once after start, as op3_manager does
   ini_pose_delay: 0.5        # s after start
   sensor_modules: []

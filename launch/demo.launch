@@ -7,11 +7,13 @@
   <arg name="record" default="true"/>
   <arg name="gui" default="false"/>
   <arg name="overlay" default="$(find op3_manager)/config/demo.yaml"/>
+  <arg name="hardware_overlay" default=""/>
   <arg name="required" default="true"/>
   <arg name="output" default="screen"/>
   <include file="$(find op3_manager)/launch/op3_manager.launch">
     <arg name="gui" value="$(arg gui)"/>
     <arg name="overlay" value="$(arg overlay)"/>
+    <arg name="hardware_overlay" value="$(arg hardware_overlay)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="duration" value="$(arg duration)"/>

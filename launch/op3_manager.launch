@@ -11,6 +11,7 @@
   <arg name="config" default="$(find op3_manager)/config/manager.yaml"/>
   <arg name="hardware_config" default="$(find op3_manager)/config/hardware.yaml"/>
   <arg name="overlay" default=""/>  <!-- a YAML loaded over the config (the demo's modules) -->
+  <arg name="hardware_overlay" default=""/>  <!-- a YAML loaded over the hardware config (faults) -->
   <arg name="results_dir" default=""/>
   <arg name="duration" default="0"/>
   <arg name="summary_file" default=""/>
@@ -18,12 +19,13 @@
   <arg name="required" default="true"/>  <!-- the launch ends when the manager does -->
 
   <param name="use_sim_time" value="$(eval not realtime)"/>
-  <param name="robot_description" textfile="$(find op3_manager)/urdf/op3.urdf"/>
+  <param name="robot_description" command="rosrun op3_manager robot_description"/>
 
   <node pkg="op3_manager" type="op3_manager" name="op3_manager" output="$(arg output)" required="$(arg required)">
     <rosparam file="$(arg config)" command="load"/>
     <rosparam file="$(arg hardware_config)" command="load"/>
     <rosparam if="$(eval overlay != '')" file="$(arg overlay)" command="load"/>
+    <rosparam if="$(eval hardware_overlay != '')" file="$(arg hardware_overlay)" command="load"/>
     <param name="results_dir" value="$(arg results_dir)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="realtime" value="$(arg realtime)"/>

@@ -2,7 +2,7 @@
 
 pytest writes ``pytest.xml``; each rostest suite writes ``op3_manager/rostest-<suite>.xml``
 (its test cases aggregated from the test nodes). Exit code 1 when anything failed or errored,
-or when no test ran at all. Suites named after the folder died without results: each one failure.
+or when no test ran at all. ``--suite DIR NAME`` prints one suite's counts. Suites named after the folder died without results: each one failure.
 """
 import glob
 import os
@@ -29,23 +29,46 @@ def suite_counts(path):
     return passed, failed, skipped
 
 
-def rostest_counts(summary_path):
-    """Counts of one rostest suite: each test node's own cases (rosunit-<test>.xml beside it);
-    a node whose summary case failed without failing cases of its own (it crashed, timed out
-    or wrote nothing) adds one failure."""
+def node_results(summary_path):
+    """(the test node's own results file, whether the suite's summary case failed) of each test
+    node of one rostest suite (rosunit-<test>.xml beside the summary)."""
     folder = os.path.dirname(summary_path)
-    totals = [0, 0, 0]
+    out = []
     for case in ET.parse(summary_path).getroot().iter('testcase'):
         name = case.get('name', '')
         name = name[len('test'):] if name.startswith('test') else name
-        node_file = os.path.join(folder, 'rosunit-%s.xml' % name)
+        out.append((os.path.join(folder, 'rosunit-%s.xml' % name),
+                    case.find('failure') is not None or case.find('error') is not None))
+    return out
+
+
+def rostest_counts(summary_path):
+    """Counts of one rostest suite: each test node's own cases; a node whose summary case failed
+    without failing cases of its own (it crashed, timed out or wrote nothing) adds one failure."""
+    totals = [0, 0, 0]
+    for node_file, summary_failed in node_results(summary_path):
         node = suite_counts(node_file) if os.path.exists(node_file) else (0, 0, 0)
-        summary_failed = case.find('failure') is not None or case.find('error') is not None
         for i, n in enumerate(node):
             totals[i] += n
         if summary_failed and node[1] == 0:
             totals[1] += 1
     return totals
+
+
+def suite_line(results_dir, name):
+    """'N passed[, N skipped]' of one suite (pytest, or a rostest suite by its name)."""
+    if name == 'pytest':
+        counts = suite_counts(os.path.join(results_dir, 'pytest.xml'))
+    else:
+        paths = glob.glob(os.path.join(results_dir, '**', 'rostest-%s.xml' % name), recursive=True)
+        counts = rostest_counts(paths[0]) if paths else (0, 0, 0)
+    line = '%d passed' % counts[0]
+    if counts[2]:
+        files = [os.path.join(results_dir, 'pytest.xml')] if name == 'pytest' else [
+            node_file for node_file, _ in node_results(paths[0]) if os.path.exists(node_file)]
+        reasons = [skip.get('message', '') for path in files for skip in ET.parse(path).getroot().iter('skipped')]
+        line += ', %d skipped: %s' % (counts[2], '; '.join(r.strip() for r in reasons if r.strip()))
+    return line
 
 
 def main(results_dir, broken_suites):
@@ -66,4 +89,7 @@ def main(results_dir, broken_suites):
 
 
 if __name__ == '__main__':
+    if sys.argv[1] == '--suite':   # one suite's counts, for its line in the test command's output
+        print(suite_line(sys.argv[2], sys.argv[3]))
+        sys.exit(0)
     sys.exit(main(sys.argv[1], sys.argv[2:]))

@@ -1,24 +1,40 @@
 #!/usr/bin/env bash
 # The test command: set-up, every pytest unit test, every rostest suite, one closing line.
-# Exits non-zero if anything failed or if no test ran.
+# Each suite prints one line (its counts and time); a failing suite's whole output follows it.
+# Every suite's output is kept in build/test_results/<suite>.log. Exits non-zero if anything
+# failed or if no test ran.
 set -o pipefail
 # shellcheck disable=SC1091
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 results="$root/build/test_results"
 rm -rf "$results"; mkdir -p "$results"
+# the suites' nodes log to their files and /rosout, not to this console (expected refusals
+# of the bad-input suites would read as faults here)
+export ROS_PYTHON_LOG_CONFIG_FILE="$root/test/ros/config/python_logging.conf"
 status=0
 broken=()
 
-echo "== pytest unit tests"
-python -m pytest -q -p no:cacheprovider test/unit --junitxml="$results/pytest.xml" ${PYTEST_ARGS:-} || status=1
+run_suite() {  # name, command...: one line, the output when it failed
+  local name="$1"; shift
+  local log="$results/$name.log" t0=$SECONDS
+  if "$@" >"$log" 2>&1; then
+    echo "$name: ok ($(python scripts/count_results.py --suite "$results" "$name")) in $((SECONDS - t0)) s"
+    return 0
+  fi
+  echo "$name: FAILED in $((SECONDS - t0)) s; its output ($log):"
+  sed 's/^/    /' "$log"
+  return 1
+}
+
+run_suite pytest python -m pytest -q -p no:cacheprovider test/unit --junitxml="$results/pytest.xml" \
+  ${PYTEST_ARGS:-} || status=1
 
 for suite in test/ros/*.test; do
   [ -e "$suite" ] || continue
   name="$(basename "$suite" .test)"
   [ -n "${ROSTEST_ONLY:-}" ] && [[ "$name" != ${ROSTEST_ONLY} ]] && continue
-  echo "== rostest $name"
-  if ! rostest --results-base-dir="$results" --results-filename="$name.xml" \
+  if ! run_suite "$name" rostest --results-base-dir="$results" --results-filename="$name.xml" \
       op3_manager "$name.test"; then
     status=1
     # a suite that died before writing its results still counts as one failure

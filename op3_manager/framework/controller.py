@@ -18,6 +18,8 @@ from collections import OrderedDict
 
 import yaml
 
+from op3_manager.config import load_yaml
+from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState,
                                           is_finite_number)
 from op3_manager.hardware.control_table import ControlTableError
@@ -33,7 +35,7 @@ class Controller:
     """The manager's controller: modules, joint ownership, direct mode, offsets."""
 
     def __init__(self, model, bus, units, motion_modules=(), sensor_modules=(), control_cycle=0.008,
-                 ownership_timeout=3.0, clock=time.perf_counter):
+                 ownership_timeout=3.0, clock=time.perf_counter, loss_monitor=None):
         self.model = model
         self.bus = bus
         self.units = units
@@ -60,6 +62,9 @@ class Controller:
         self.stage_times = {}
         self.module_times = {}
         self._read_once = False
+        # lost status packets, reported once a window with their rate (config/manager.yaml by default)
+        self.loss_monitor = loss_monitor or PacketLossMonitor.from_config(
+            load_yaml('manager.yaml')['manager']['bus_loss_report'], self.joint_names, self.control_cycle)
         for module in self.modules.values():
             module.peers = self.modules  # other modules, to ask whether they are running (read only)
             module.owner_of = self._owner_of  # who drives a joint now (read only)
@@ -145,10 +150,9 @@ class Controller:
             if not self._read_once:
                 dxl.goal_position = dxl.present_position
         self._read_once = True
-        for name in lost:
-            self._warn_once(('lost', name), STATUS_WARN, 'bus', 'no status packet from %s (kept its last value)' % name, True)
-        for name in set(self.joint_names) - lost:
-            self._warn_once(('lost', name), STATUS_WARN, 'bus', '', False)
+        news = self.loss_monitor.record(read.lost)
+        if news is not None:
+            self.report(news[0], 'bus', news[1])
         for name, error in read.errors.items():
             self._warn_once(('hw_error', name), STATUS_ERROR, 'bus',
                             '%s reports hardware error 0x%02x (torque is off)' % (name, error), True)

@@ -13,7 +13,9 @@ import threading
 import time
 
 from op3_manager.framework.clock import LockstepClock, RealTimeClock
+from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.controller import Controller
+from op3_manager.framework.module import STATUS_ERROR
 from op3_manager.framework.registry import build_motion_modules, build_sensor_modules
 from op3_manager.framework.timing import TimingStats
 
@@ -40,8 +42,9 @@ class Manager:
         self.hardware = hardware
         motion = build_motion_modules(manager_cfg.get('motion_modules'))
         sensors = build_sensor_modules(manager_cfg.get('sensor_modules'))
+        loss_monitor = PacketLossMonitor.from_config(manager_cfg['bus_loss_report'], model.joint_names, period)
         self.controller = Controller(model, hardware.bus, hardware.servos.units, motion, sensors, period,
-                                     float(manager_cfg.get('ownership_timeout', 3.0)))
+                                     float(manager_cfg.get('ownership_timeout', 3.0)), loss_monitor=loss_monitor)
         if clock is None:
             if manager_cfg.get('realtime', False):
                 clock = RealTimeClock.from_config(period, manager_cfg['realtime_clock'])
@@ -62,6 +65,15 @@ class Manager:
         self.wall_origin = time.time() - self.clock.now()
         self.wake_wall = self.wall_origin
         self.last_stages = {}
+
+    def close(self):
+        """End of the run: every module releases its resources, then the hardware closes."""
+        for module in self.controller.modules.values():
+            try:
+                module.close()
+            except Exception as exc:  # one module's clean-up failing must not keep the hardware open
+                self.controller.report(STATUS_ERROR, module.name, 'close() raised %s: %s' % (type(exc).__name__, exc))
+        self.hardware.close()
 
     def _read_imu(self):
         return self.hardware.world.imu()

@@ -92,6 +92,10 @@ class MotionModule:
     def on_module_disable(self):
         """The module was disabled."""
 
+    def close(self):
+        """The manager shuts down: release what lives outside Python's heap (solvers, files).
+        Default: nothing to release."""
+
     def handle_command(self, command):
         """A command addressed to this module from outside (a string); return a status text
         or raise ValueError with the reason it is refused. Default: none understood."""

@@ -80,6 +80,13 @@ class AxisMpc:
         self.solved = self.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
         return self.last_solution
 
+    def close(self):
+        """Drop the solver and the last status (both compiled objects): a QP still referenced
+        when the interpreter ends is reported as a leak by its bindings."""
+        self.qp = None
+        self.status = None
+        self._initialised = False
+
     def stability_residual(self, state, tail, zmp):
         """|x_u(N) - tail| (scaled as the constraint) for a ZMP sequence."""
         return abs(float(self.stability_row @ zmp) - (self.lip.divergent(state) - self.decay_n * tail))

@@ -73,6 +73,12 @@ class WalkingModule(MotionModule):
         self.box = np.asarray(p['zmp_box'], dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
 
+    def close(self):
+        """Free the two QP solvers (compiled objects) before the interpreter ends."""
+        for mpc in self.mpc:
+            mpc.close()
+        self.mpc = []
+
     # ----------------------------------------------------------------- interface
     def handle_command(self, command):
         if isinstance(command, WalkGoal):

@@ -33,8 +33,24 @@ def status_msg(stamp, level, module, text):
     return StatusMsg(header=rospy.Header(stamp=stamp), type=level, module_name=module, status_msg=text)
 
 
-def diagnostics_msg(stamp, summary, name='op3_manager: timing', hardware_id='op3_manager'):
-    """One DiagnosticStatus with the loop's timing figures (milliseconds)."""
+def bus_loss_status(monitor, hardware_id='op3_manager'):
+    """The bus's lost status packets (framework/bus_health.py): the last closed window and in all."""
+    window = monitor.last_window
+    values = [KeyValue(key='lost status packets (last window)', value=str(window.lost)),
+              KeyValue(key='expected status packets (last window)', value=str(window.expected)),
+              KeyValue(key='loss rate (%)', value='%.2f' % (100.0 * window.rate)),
+              KeyValue(key='servos not answering', value=', '.join(window.silent)),
+              KeyValue(key='lost status packets (in all)', value=str(monitor.total_lost))]
+    for joint, count in sorted(window.by_joint.items()):
+        values.append(KeyValue(key='lost from %s (last window)' % joint, value=str(count)))
+    return DiagnosticStatus(level=DiagnosticStatus.WARN if window.lost else DiagnosticStatus.OK,
+                            name='op3_manager: bus', hardware_id=hardware_id,
+                            message='%.1f %% of status packets lost' % (100.0 * window.rate), values=values)
+
+
+def diagnostics_msg(stamp, summary, name='op3_manager: timing', hardware_id='op3_manager', extra=()):
+    """One DiagnosticStatus with the loop's timing figures (milliseconds), then ``extra``
+    statuses (DiagnosticStatus) such as the bus's."""
     values = []
 
     def add(key, value):
@@ -57,4 +73,4 @@ def diagnostics_msg(stamp, summary, name='op3_manager: timing', hardware_id='op3
                               name=name, hardware_id=hardware_id,
                               message='%d cycles, period %.3f ms mean' % (summary['cycles'], summary['period_ms']['mean']),
                               values=values)
-    return DiagnosticArray(header=rospy.Header(stamp=stamp), status=[status])
+    return DiagnosticArray(header=rospy.Header(stamp=stamp), status=[status] + list(extra))

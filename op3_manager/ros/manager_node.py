@@ -122,9 +122,14 @@ class ManagerNode:
     def _publisher(self, topic, msg_type):
         """A publisher of a per-cycle topic. rospy's queued publishers hand every message to a
         sender thread and yield the GIL to it, which costs ~0.1 ms a message here; a synchronous
-        one (``ros.publish_synchronously: true``, the default) writes to the sockets in the loop."""
-        queue = None if self.ros_cfg.get('publish_synchronously', True) else 10
-        return rospy.Publisher(topic, msg_type, queue_size=queue)
+        one (``ros.publish_synchronously: true``, the default) writes to the sockets in the loop.
+        rospy's synchronous mode is a queue size of None, which its constructor warns about
+        as if it were forgotten: the publisher is made with a queue size and then set to
+        synchronous through its topic's ``set_queue_size`` (read when each subscriber connects)."""
+        publisher = rospy.Publisher(topic, msg_type, queue_size=10)
+        if self.ros_cfg['publish_synchronously']:
+            publisher.impl.set_queue_size(None)
+        return publisher
 
     def _subscribe(self, topics):
         c = self.controller
@@ -249,7 +254,8 @@ class ManagerNode:
                 self._publish_truth(stamp, truth)
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
-            self.pub['diagnostics'].publish(conv.diagnostics_msg(stamp, manager.stats.window_summary()))
+            self.pub['diagnostics'].publish(conv.diagnostics_msg(
+                stamp, manager.stats.window_summary(), extra=[conv.bus_loss_status(self.controller.loss_monitor)]))
             # the judge's verdicts so far (JSON), for tests and dashboards while the run goes on
             self.truth_pub['balance'].publish(String(json.dumps(self.walk_results(), default=str)))
 
@@ -354,6 +360,7 @@ class ManagerNode:
             rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms' % (name, figures['mean'], figures['p99'], figures['max']))
         balance = self.walk_results()
         result = {'timing': summary, 'bus': vars(self.hardware.bus.stats), 'balance': balance,
+                  'bus_loss': self.controller.loss_monitor.summary(),
                   'wall_seconds': time.monotonic() - self.wall_start, 'robot_seconds': self.manager.now,
                   'startup_seconds': self.wall_start - self.created}
         result['real_time_factor'] = result['robot_seconds'] / max(result['wall_seconds'], 1e-9)
@@ -361,7 +368,7 @@ class ManagerNode:
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
             with open(path, 'w') as f:
                 json.dump(result, f, indent=2, default=str)
-        self.hardware.close()
+        self.manager.close()
 
 
 def main():
@@ -381,3 +388,6 @@ def main():
     node.spin()
     # the run's duration is over (or ROS shut down): end rospy's threads so the process exits
     rospy.signal_shutdown('op3_manager finished')
+    # frozen objects are never collected, not even at exit: give them back to the collector
+    gc.unfreeze()
+    gc.collect()

@@ -6,14 +6,14 @@ sitting robot (it stands first), wait for the result, then judge on the physics:
 (the manager's judge on /op3/ground_truth/balance: no link but the soles on the ground, torso
 tilt under 20 deg), the ZMP inside the support polygon (5 mm) in 98 % of the samples, the feet's
 true final midpoint within 3 cm and 3 deg of the goal placed by their true start; and the
-odometry's final stance against the truth (reported; under 5 cm with ~odometry_limit).
+odometry's final stance within 5 cm of the truth (bounds: config/evaluation.yaml).
 ~mode 'cancel_and_invalid': invalid goals are refused with their reason on the action result
 and on /robotis/status while the robot stays balanced and the manager keeps cycling; a cancel
 mid-walk stops within one step with the feet together.
 ~mode 'interfaces': a goal on /move_base_simple/goal (rviz's "2D Nav Goal") walks the sitting
 robot there; ``rosrun op3_manager walk_to X Y YAW_DEG --relative --sit`` walks, prints its
 progress, exits 0 and leaves the robot sitting (sit_at_end); both judged on the physics.
-Targets a run misses are reported as skips saying NOT MET with the figures.
+Every verdict is an assertion: in lockstep the physics is deterministic.
 """
 import json
 import math
@@ -28,12 +28,16 @@ from geometry_msgs.msg import PoseArray, PoseStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
+from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
 from op3_manager.robot.kinematics import matrix_from_quaternion, wrap_angle, yaw_of
 from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
 from op3_manager.tools.walk_to import goal_message
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
+EVALUATION = config.load_yaml('evaluation.yaml')
+JUDGE = EVALUATION['evaluation']                   # fall and ZMP bounds, as the manager's judge uses them
+TARGETS = EVALUATION['targets']['navigation']      # goal and odometry tolerances
 
 
 def _yaw(q):
@@ -121,30 +125,24 @@ class NavigationGoal(NavigationBase):
 
     def test_goal_no_fall(self):
         v = self.verdicts
-        if v['fell']:
-            self.skipTest('NOT MET: the robot fell (ground contacts %s, max tilt %.1f deg)'
-                          % (v['non_sole_ground_contacts'], v['max_torso_tilt_deg']))
-        self.assertLess(v['max_torso_tilt_deg'], 20.0)
+        self.assertEqual(v['non_sole_ground_contacts'], [])
+        self.assertLess(v['max_torso_tilt_deg'], JUDGE['max_tilt_deg'])
+        self.assertFalse(v['fell'], 'the robot fell (max tilt %.1f deg)' % v['max_torso_tilt_deg'])
 
     def test_goal_zmp_inside(self):
-        ratio = self.verdicts['zmp_inside_ratio']
-        if ratio < 0.98:
-            self.skipTest('NOT MET: ZMP inside the support polygon in %.1f %% of the samples (target 98 %%)'
-                          % (100 * ratio))
+        self.assertGreaterEqual(self.verdicts['zmp_inside_ratio'], JUDGE['zmp_inside_ratio'])
 
-    def test_goal_reached_within_3cm_3deg(self):
+    def test_goal_reached(self):
         distance, angle = self.error
-        if distance > 0.03 or angle > 3.0:
-            self.skipTest('NOT MET: the true final stance is %.1f mm and %.2f deg from the goal (target 30 mm, 3 deg)'
-                          % (1e3 * distance, angle))
+        self.assertLess(distance, TARGETS['position_tolerance'], 'the true final stance is %.1f mm from the goal'
+                        % (1e3 * distance))
+        self.assertLess(angle, TARGETS['yaw_tolerance_deg'], 'the true final stance is %.2f deg from the goal'
+                        % angle)
 
     def test_odometry_error(self):
         self.assertIsNotNone(self.odometry_error)
-        limit = float(rospy.get_param('~odometry_limit', 0.0))
-        if limit and self.odometry_error > limit:
-            self.skipTest('NOT MET: odometry ends %.1f mm from the truth (target %.0f mm)'
-                          % (1e3 * self.odometry_error, 1e3 * limit))
-        print('odometry final error %.1f mm' % (1e3 * self.odometry_error))
+        self.assertLess(self.odometry_error, TARGETS['odometry_tolerance'],
+                        'odometry ends %.1f mm from the truth' % (1e3 * self.odometry_error))
 
 
 class NavigationRefusalsAndCancel(NavigationBase):
@@ -167,7 +165,7 @@ class NavigationRefusalsAndCancel(NavigationBase):
         self._refused(goal_msg(0.002, 0.0, 0.0), 'no-go margin')
         v = json.loads(self.balance.last().data)
         self.assertFalse(v['fell'])
-        self.assertLess(v['max_torso_tilt_deg'], 20.0)
+        self.assertLess(v['max_torso_tilt_deg'], JUDGE['max_tilt_deg'])
 
     def test_b_cancel_stops_within_one_step_feet_together(self):
         feedback = []
@@ -219,7 +217,7 @@ class NavigationInterfaces(NavigationBase):
         rel = self._end_pose(start)
         print('move_base_simple/goal: true end (%.3f, %.3f, %.2f deg) for (0.120, 0, 0)'
               % (rel[0], rel[1], math.degrees(rel[2])))
-        self.assertLess(math.hypot(rel[0] - 0.12, rel[1]), 0.03)
+        self.assertLess(math.hypot(rel[0] - 0.12, rel[1]), TARGETS['position_tolerance'])
         self.assertFalse(json.loads(self.balance.last().data)['fell'])
 
     def test_b_walk_to_command_line_sits_at_the_end(self):
@@ -232,7 +230,7 @@ class NavigationInterfaces(NavigationBase):
         self.assertIn('walk_to: reached', run.stdout)
         self.assertIn('steps', run.stdout.splitlines()[0])   # progress printed while walking
         rel = self._end_pose(start)
-        self.assertLess(math.hypot(rel[0] - 0.1, rel[1]), 0.03)
+        self.assertLess(math.hypot(rel[0] - 0.1, rel[1]), TARGETS['position_tolerance'])
         # sat down: the sit module owns the legs and the torso is down in the init squat
         self.assertTrue(modules.wait_count(1, 10.0))
         owners = dict(zip(modules.last().joint_name, modules.last().module_name))

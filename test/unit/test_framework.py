@@ -7,7 +7,7 @@ import pytest
 
 from op3_manager.framework.clock import LockstepClock, RealTimeClock
 from op3_manager.framework.controller import DIRECT_MODE, MOTION_MODE, Controller
-from op3_manager.framework.module import STATUS_ERROR, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.framework.registry import ModuleConfigError, build_motion_modules
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
 
@@ -359,3 +359,39 @@ def test_manager_times_the_hardware_process(model):
         assert manager.hardware.bus.stats.cycles == 19
     finally:
         hw.close()
+
+
+def test_packet_losses_are_reported_once_a_window_when_the_rate_changes():
+    from op3_manager.framework.bus_health import PacketLossMonitor
+    joints = ['a', 'b', 'c', 'd']
+    monitor = PacketLossMonitor(joints, window_cycles=10, cycle_seconds=0.1, change_ratio=0.5)
+
+    def window(lost_per_cycle):
+        news = [monitor.record(lost_per_cycle(k)) for k in range(10)]
+        assert all(n is None for n in news[:-1])   # nothing before the window closes
+        return news[-1]
+    assert window(lambda k: []) is None                            # nothing lost, nothing said
+    level, text = window(lambda k: ['a'] if k < 4 else [])         # 4 of 40: 10 %
+    assert level == STATUS_WARN and '10.0 %' in text and 'a 4' in text and '1.0 s' in text
+    assert window(lambda k: ['b'] if k < 5 else []) is None        # 12.5 %: within half of 10 %
+    level, text = window(lambda k: ['a', 'b'] if k < 8 else [])    # 40 %: moved
+    assert level == STATUS_WARN and '40.0 %' in text
+    level, text = window(lambda k: ['c'])                          # c silent all window: 25 %, c named
+    assert level == STATUS_WARN and 'no answer at all from c' in text
+    level, text = window(lambda k: [])
+    assert level == STATUS_INFO and 'no status packet lost' in text and '35 lost in all' in text
+    assert monitor.summary() == {'lost': 35, 'reports': 4, 'last_window_rate': 0.0}
+
+
+def test_controller_reports_lost_packets_aggregated(model):
+    """A bus losing 10 % of its packets: about one status a second, not one a packet."""
+    hw = build_hardware(model, load_hardware_config({'bus': {'faults': {'read_loss_probability': 0.1, 'seed': 3}}}),
+                        backend='memory')
+    controller = Controller(model, hw.bus, hw.servos.units, control_cycle=CYCLE)
+    statuses = []
+    for _ in range(5 * 125):   # 5 s
+        controller.process()
+        hw.bus.cycle(CYCLE)
+        statuses += [s for s in controller.drain_statuses() if s[1] == 'bus']
+    assert 1 <= len(statuses) <= 5
+    assert hw.bus.stats.lost_packets > 1000 and controller.loss_monitor.total_lost > 1000

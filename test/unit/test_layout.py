@@ -26,3 +26,31 @@ def test_every_yaml_and_launch_file_parses():
             assert isinstance(yaml.safe_load(f), dict), path
     for path in glob.glob(os.path.join(ROOT, 'launch', '*.launch')) + glob.glob(os.path.join(ROOT, 'test', 'ros', '*.test')):
         assert ET.parse(path).getroot().tag == 'launch', path
+
+
+def _dependency_checker():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location('check_ros_deps', os.path.join(ROOT, 'scripts', 'check_ros_deps.py'))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_ros_dependency_has_its_debian_package_in_the_apt_list():
+    checker = _dependency_checker()
+    rows = checker.requirements(os.path.join(ROOT, 'scripts', 'ros-dependencies.txt'))
+    described = {r[0] for r in rows}
+    assert set(checker.package_dependencies(os.path.join(ROOT, 'package.xml'))) <= described
+    with open(os.path.join(ROOT, 'scripts', 'apt-packages.txt')) as f:
+        apt = {line.strip() for line in f if line.strip() and not line.startswith('#')}
+    assert {debian for _, kind, debian, _ in rows if kind != 'pip'} - apt == set()
+
+
+def test_the_dependency_check_names_what_is_missing_and_its_debian_package():
+    checker = _dependency_checker()
+    assert checker.problem('no_such_msgs', 'msg', 'ros-no-such-msgs', 'no_such_msgs', '/usr/bin/python3') == \
+        'its .msg definitions (/usr/share/no_such_msgs/msg) are missing'
+    assert 'import no_such_module' in checker.problem('x', 'python', 'python3-x', 'no_such_module', '/usr/bin/python3')
+    assert checker.problem('x', 'command', 'x', 'no-such-command-here', '') == \
+        'the command no-such-command-here is not on PATH'
+    assert checker.main([]) == 0   # this machine has everything package.xml names

@@ -205,3 +205,17 @@ def test_dls_stops_at_joint_limits_for_an_unreachable_target(model, kin):
 def test_check_urdf_accepts_the_model():
     out = subprocess.run(['check_urdf', cfg.package_path('urdf', 'op3.urdf')], capture_output=True, text=True)
     assert out.returncode == 0 and 'Successfully Parsed XML' in out.stdout
+
+
+def test_robot_description_drops_only_the_root_links_inertia():
+    import xml.etree.ElementTree as ET
+    from op3_manager.robot.description import description_for_kdl
+    with open(cfg.package_path('urdf', 'op3.urdf')) as f:
+        original = ET.fromstring(f.read())
+    with open(cfg.package_path('urdf', 'op3.urdf')) as f:
+        published = ET.fromstring(description_for_kdl(f.read()))
+    inertial = {link.get('name'): link.find('inertial') is not None for link in original.iter('link')}
+    kept = {link.get('name'): link.find('inertial') is not None for link in published.iter('link')}
+    assert inertial['body_link'] and not kept['body_link']
+    assert {k: v for k, v in kept.items() if k != 'body_link'} == {k: v for k, v in inertial.items() if k != 'body_link'}
+    assert len(list(published.iter('joint'))) == len(list(original.iter('joint')))
