@@ -24,6 +24,7 @@
   <depend>actionlib_msgs</depend>
 
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>move_base_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>tf2_ros</exec_depend>

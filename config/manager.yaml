@@ -47,6 +47,8 @@ ros:
     action: /op3/walk_to       # op3_manager/WalkTo
     goal_topic: /move_base_simple/goal   # rviz's 2D Nav Goal: the same behaviour, no feedback
     odom_topic: /odom          # nav_msgs/Odometry, the walking module's estimate (tf odom -> body_link)
+    move_base_action: /move_base   # move_base_msgs/MoveBase: the same goals for navigation-stack clients
+    transform_timeout: 1.0     # s to wait for tf to place a goal given in another frame into odom
     feedback_period: 0.1       # s (manager time) between the action's feedback messages
     goal_timeout: 300.0        # s (manager time): a goal still running then is cancelled
   publish_synchronously: true  # per-cycle topics without rospy's sender threads (see manager_node.py)

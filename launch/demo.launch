@@ -9,10 +9,12 @@
   <arg name="overlay" default="$(find op3_manager)/config/demo.yaml"/>
   <arg name="hardware_overlay" default=""/>
   <arg name="required" default="true"/>
+  <arg name="real_time_factor" default="0"/>  <!-- as fast as it can; 1 = at the robot's pace -->
   <arg name="output" default="screen"/>
   <include file="$(find op3_manager)/launch/op3_manager.launch">
     <arg name="gui" value="$(arg gui)"/>
     <arg name="overlay" value="$(arg overlay)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="hardware_overlay" value="$(arg hardware_overlay)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="output" value="$(arg output)"/>

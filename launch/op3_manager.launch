@@ -7,7 +7,9 @@
   <arg name="gui" default="false"/>
   <arg name="realtime" default="false"/>
   <arg name="control_cycle_ms" default="8"/>
-  <arg name="real_time_factor" default="0.0"/>
+  <!-- lockstep paced at real time by default: a person can watch and talk to it at the robot's
+       pace, and the physics stays deterministic; 0 = as fast as it can (the demo, the tests) -->
+  <arg name="real_time_factor" default="1.0"/>
   <arg name="config" default="$(find op3_manager)/config/manager.yaml"/>
   <arg name="hardware_config" default="$(find op3_manager)/config/hardware.yaml"/>
   <arg name="overlay" default=""/>  <!-- a YAML loaded over the config (the demo's modules) -->

@@ -103,15 +103,17 @@ class NavigatorModule(MotionModule):
         """A snapshot for the action server: state, goal, progress, outcome (m, rad)."""
         walker = self._walker()
         done, total = (0, 0)
-        distance = None
-        if walker is not None and self.goal is not None:
+        distance = stance = None
+        if walker is not None:
+            stance = walker.stance()
+        if stance is not None and self.goal is not None:
             if self.state == 'walking':
                 done, total = walker.progress()
-            sx, sy, _ = walker.stance()
-            distance = math.hypot(self.goal[0] - sx, self.goal[1] - sy)
+            distance = math.hypot(self.goal[0] - stance[0], self.goal[1] - stance[1])
         return {'goal_id': self.goal_id, 'state': self.state, 'reason': self.reason, 'goal': self.goal,
                 'steps_done': self.steps_before + done, 'steps_remaining': max(total - done, 0),
-                'distance_left': distance, 'final': self.final, 'corrections': self.corrections}
+                'distance_left': distance, 'final': self.final, 'corrections': self.corrections,
+                'stance': stance}
 
     def command_result(self, target, command, ok, text):
         if target != self._awaiting:

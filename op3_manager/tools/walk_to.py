@@ -5,6 +5,7 @@ when the goal is reached, 1 when it failed or was cancelled, 2 for a bad command
 import argparse
 import math
 import sys
+import threading
 
 import actionlib
 import rospy
@@ -25,6 +26,19 @@ def goal_message(x, y, yaw_deg, relative, sit):
     return goal
 
 
+def wait_for_server(client, seconds):
+    """True once the client sees its server, within ``seconds`` of wall-clock time. actionlib's own
+    timeout is in ROS time: on simulated time that runs faster than the wall, or has not
+    started, it is not what a person waiting at a terminal means."""
+    connected = threading.Event()
+
+    def wait():
+        if client.wait_for_server():
+            connected.set()
+    threading.Thread(target=wait, daemon=True).start()
+    return connected.wait(seconds)
+
+
 def main(argv=None):
     argv = rospy.myargv(sys.argv if argv is None else argv)[1:]
     parser = argparse.ArgumentParser(prog='walk_to', description='Walk the OP3 to a pose (WalkTo action).')
@@ -34,15 +48,15 @@ def main(argv=None):
     parser.add_argument('--relative', action='store_true', help='relative to the feet (base_footprint), not odom')
     parser.add_argument('--sit', action='store_true', help='sit down at the end')
     parser.add_argument('--action', default='/op3/walk_to', help='the action server (default /op3/walk_to)')
-    parser.add_argument('--timeout', type=float, default=30.0, help='s to wait for the server')
+    parser.add_argument('--timeout', type=float, default=30.0, help='s of wall-clock time to wait for the server')
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return 2 if exc.code else 0
     rospy.init_node('walk_to', anonymous=True)
     client = actionlib.SimpleActionClient(args.action, WalkToAction)
-    if not client.wait_for_server(rospy.Duration(args.timeout)):
-        print('walk_to: no action server at %s' % args.action)
+    if not wait_for_server(client, args.timeout):
+        print('walk_to: no action server at %s after %.0f s' % (args.action, args.timeout))
         return 1
 
     def feedback(fb):

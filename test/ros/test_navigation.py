@@ -25,6 +25,7 @@ import actionlib
 import numpy as np
 import rospy
 from geometry_msgs.msg import PoseArray, PoseStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -240,6 +241,105 @@ class NavigationInterfaces(NavigationBase):
         self.assertLess(self.soles.last().poses[0].position.z, 0.01)
 
 
+def world_pose(x, y, yaw, frame='world'):
+    """A PoseStamped at (x, y, yaw) in ``frame``, stamped now."""
+    pose = PoseStamped()
+    pose.header.frame_id, pose.header.stamp = frame, rospy.Time.now()
+    pose.pose.position.x, pose.pose.position.y = x, y
+    pose.pose.orientation.z, pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return pose
+
+
+class NavigationInWorld(NavigationBase):
+    """Goals given in ``world`` (as rviz sends them with its default fixed frame), placed into odom
+    through tf, judged against the true poses in the world."""
+
+    def _walk_in_world(self, rel, send):
+        start, _ = stance(self.soles.last())
+        goal = compose(start, rel)
+        first = self.status.count()
+        send(world_pose(*goal))
+        end = self._end_after(first)
+        error = (float(np.hypot(*(end[:2] - goal[:2]))), abs(math.degrees(wrap_angle(end[2] - goal[2]))))
+        print('goal in world %s: true end %.1f mm and %.2f deg from it' % (np.round(goal, 3), 1e3 * error[0], error[1]))
+        self.assertLess(error[0], TARGETS['position_tolerance'])
+        self.assertLess(error[1], TARGETS['yaw_tolerance_deg'])
+        self.assertFalse(json.loads(self.balance.last().data)['fell'])
+
+    def _end_after(self, first):
+        done = self.status.wait_for_text(StatusMsg.STATUS_INFO, 'succeeded', self.timeout, first)
+        self.assertIsNotNone(done, 'the goal did not succeed')
+        time.sleep(1.0)
+        end, _ = stance(self.soles.last())
+        return end
+
+    def test_a_move_base_simple_goal_in_world(self):
+        publisher = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1)
+        deadline = time.monotonic() + 30.0
+        while publisher.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self._walk_in_world((0.12, 0.0, 0.0), publisher.publish)
+
+    def test_b_move_base_action_in_world(self):
+        client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(60.0)), 'no /move_base action server')
+        feedback = []
+
+        def send(pose):
+            client.send_goal(MoveBaseGoal(target_pose=pose), feedback_cb=feedback.append)
+            self.assertTrue(client.wait_for_result(rospy.Duration(self.timeout)))
+            self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED, client.get_goal_status_text())
+        self._walk_in_world((0.1, 0.05, math.radians(20.0)), send)
+        self.assertTrue(feedback and feedback[-1].base_position.header.frame_id == 'odom')
+
+    def test_c_a_frame_tf_does_not_know_is_refused(self):
+        client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(60.0)))
+        first = self.status.count()
+        client.send_goal(MoveBaseGoal(target_pose=world_pose(0.1, 0.0, 0.0, frame='map')))
+        self.assertTrue(client.wait_for_result(rospy.Duration(60.0)))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.REJECTED)
+        self.assertIn("goal frame 'map'", client.get_goal_status_text())
+        self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_ERROR, "goal frame 'map'", 10.0, first))
+
+
+class NavigationSequence(NavigationBase):
+    """Goal after goal: from new walk_to processes right after the launch is up, then a goal that
+    preempts one under way."""
+
+    def test_a_three_walk_to_processes_in_a_row(self):
+        for k in range(3):
+            start, _ = stance(self.soles.last())
+            run = subprocess.run(['rosrun', 'op3_manager', 'walk_to', '0.08', '0', '0', '--relative'],
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=self.timeout)
+            print('walk_to %d: exit %d, %s' % (k + 1, run.returncode, run.stdout.strip().splitlines()[-1:]))
+            self.assertEqual(run.returncode, 0, run.stdout)
+            self.assertIn('walk_to: reached', run.stdout)
+            time.sleep(1.0)
+            end, _ = stance(self.soles.last())
+            rel = relative(start, end)
+            self.assertLess(math.hypot(rel[0] - 0.08, rel[1]), TARGETS['position_tolerance'], 'walk %d' % (k + 1))
+
+    def test_b_a_new_goal_preempts_the_one_under_way(self):
+        feedback = []
+        self.client.send_goal(goal_msg(1.0, 0.0, 0.0), feedback_cb=feedback.append)
+        deadline = time.monotonic() + 200.0
+        while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= 3):
+            time.sleep(0.01)
+        self.assertTrue(feedback and feedback[-1].steps_done >= 3, 'the first walk did not get going')
+        second = actionlib.SimpleActionClient('/op3/walk_to', WalkToAction)
+        self.assertTrue(second.wait_for_server(rospy.Duration(60.0)))
+        start, _ = stance(self.soles.last())
+        second.send_goal(goal_msg(0.05, 0.0, 0.0))   # relative to the feet when the navigator takes it
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(self.timeout)))
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)
+        self.assertIn('preempted by a newer goal', self.client.get_result().reason)
+        self.assertTrue(second.wait_for_result(rospy.Duration(self.timeout)))
+        self.assertEqual(second.get_state(), actionlib.GoalStatus.SUCCEEDED, second.get_goal_status_text())
+        self.assertTrue(second.get_result().success)
+        self.assertFalse(json.loads(self.balance.last().data)['fell'])
+
+
 if __name__ == '__main__':
     rospy.init_node('test_navigation')
     mode = rospy.get_param('~mode', 'goal')
@@ -247,5 +347,9 @@ if __name__ == '__main__':
         run_rostest_case('op3_manager', 'navigation_goal', NavigationGoal)
     elif mode == 'interfaces':
         run_rostest_case('op3_manager', 'navigation_interfaces', NavigationInterfaces)
+    elif mode == 'world':
+        run_rostest_case('op3_manager', 'navigation_world', NavigationInWorld)
+    elif mode == 'sequence':
+        run_rostest_case('op3_manager', 'navigation_sequence', NavigationSequence)
     else:
         run_rostest_case('op3_manager', 'navigation_refusals', NavigationRefusalsAndCancel)

@@ -47,3 +47,19 @@ def test_the_closing_foot_stands_beside_the_support_foot():
     support = Footstep('left', 0.3, 0.2, math.pi / 2)
     right = foot_beside(support, 'right', 0.095)
     assert (right.x, right.y, right.yaw) == pytest.approx((0.395, 0.2, math.pi / 2))
+
+
+def test_a_goal_pose_is_carried_into_odom_by_the_transform_tf_gives():
+    """transformed_pose(T of B in A, pose in B) is the pose in A: B turned 90 deg and 1 m ahead."""
+    import math
+    from geometry_msgs.msg import Pose, Transform
+    from op3_manager.ros.navigation import transformed_pose
+    t = Transform()
+    t.translation.x, t.rotation.z, t.rotation.w = 1.0, math.sin(math.pi / 4), math.cos(math.pi / 4)
+    pose = Pose()
+    pose.position.x, pose.position.y = 0.5, 0.2
+    pose.orientation.z, pose.orientation.w = math.sin(math.pi / 8), math.cos(math.pi / 8)
+    out = transformed_pose(t, pose)
+    assert (out.position.x, out.position.y) == pytest.approx((1.0 - 0.2, 0.5))
+    yaw = 2 * math.atan2(out.orientation.z, out.orientation.w)
+    assert yaw == pytest.approx(math.pi / 2 + math.pi / 4)
