@@ -30,7 +30,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from op3_manager import config
-from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
+from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToActionGoal, WalkToActionResult
 from op3_manager.robot.kinematics import matrix_from_quaternion, wrap_angle, yaw_of
 from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
 from op3_manager.tools.walk_to import goal_message
@@ -338,6 +338,24 @@ class NavigationSequence(NavigationBase):
         self.assertEqual(second.get_state(), actionlib.GoalStatus.SUCCEEDED, second.get_goal_status_text())
         self.assertTrue(second.get_result().success)
         self.assertFalse(json.loads(self.balance.last().data)['fell'])
+
+    def test_c_a_goal_stamped_before_the_last_one_still_runs(self):
+        """A client whose clock is behind (on simulated time before its first /clock, or on the
+        wall clock against a launch on simulated time) stamps its goal before the last goal's:
+        actionlib's simple server recalled such a goal unseen (state 8, no step taken)."""
+        results = Collector('/op3/walk_to/result', WalkToActionResult)
+        publisher = rospy.Publisher('/op3/walk_to/goal', WalkToActionGoal, queue_size=1)
+        deadline = time.monotonic() + 30.0
+        while publisher.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        goal = WalkToActionGoal()
+        goal.goal_id.id, goal.goal_id.stamp = 'a-client-whose-clock-is-behind', rospy.Time(1.0)
+        goal.goal = goal_msg(0.05, 0.0, 0.0)
+        publisher.publish(goal)
+        done = results.wait_for(lambda m: m.status.goal_id.id == goal.goal_id.id, self.timeout)
+        self.assertIsNotNone(done, 'no result for the early-stamped goal')
+        self.assertEqual(done.status.status, actionlib.GoalStatus.SUCCEEDED, done.status.text)
+        self.assertGreater(done.result.steps, 0)
 
 
 if __name__ == '__main__':
