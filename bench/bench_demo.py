@@ -19,16 +19,17 @@ def main():
     with open(os.path.join(out, 'summary.json')) as f:
         summary = json.load(f)
     modules = summary['timing']['modules_ms']
+    stages = summary['timing']['stages_ms']
     walking = modules['walking_module']
     write_result('demo', {
         'robot_seconds': summary['robot_seconds'], 'wall_seconds': summary['wall_seconds'],
         'real_time_factor': summary['real_time_factor'], 'target_real_time_factor': 5.0,
         'walking_cycle_ms': {k: walking[k] for k in ('p50', 'p99', 'max', 'mean')}, 'target_walking_p99_ms': 2.0,
         'startup_seconds': summary['startup_seconds'],
-        'manager_cycle_ms': {k: summary['timing']['stages_ms']['cycle'][k] for k in ('p50', 'p99', 'max', 'mean')},
+        'manager_cycle_ms': {k: stages['cycle'][k] for k in ('p50', 'p99', 'max', 'mean')},
         # the hardware process's own time per cycle, and the manager's wait for it: which side sets the pace
-        'hardware_process_cycle_ms': {k: summary['timing']['stages_ms']['simulation'][k] for k in ('p50', 'p99', 'mean')},
-        'manager_wait_for_hardware_ms': {k: summary['timing']['stages_ms']['simulation_wait'][k] for k in ('p50', 'p99', 'mean')},
+        'hardware_process_cycle_ms': {k: stages['simulation'][k] for k in ('p50', 'p99', 'mean')},
+        'manager_wait_for_hardware_ms': {k: stages['simulation_wait'][k] for k in ('p50', 'p99', 'mean')},
         'meets_targets': summary['real_time_factor'] >= 5.0 and walking['p99'] < 2.0,
         'balance_verdicts': summary['balance']['verdicts'],
     })

@@ -19,7 +19,8 @@ TRIVIAL_MODULES = [
     {'name': 'hold_legs', 'module': 'op3_manager.modules.hold:HoldModule',
      'params': {'joints': ['r_hip_yaw', 'l_hip_yaw', 'r_hip_roll', 'l_hip_roll', 'r_hip_pitch', 'l_hip_pitch',
                            'r_knee', 'l_knee', 'r_ank_pitch', 'l_ank_pitch', 'r_ank_roll', 'l_ank_roll']}},
-    {'name': 'hold_head', 'module': 'op3_manager.modules.hold:HoldModule', 'params': {'joints': ['head_pan', 'head_tilt']}},
+    {'name': 'hold_head', 'module': 'op3_manager.modules.hold:HoldModule',
+     'params': {'joints': ['head_pan', 'head_tilt']}},
 ]
 
 

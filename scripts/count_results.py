@@ -2,7 +2,8 @@
 
 pytest writes ``pytest.xml``; each rostest suite writes ``op3_manager/rostest-<suite>.xml``
 (its test cases aggregated from the test nodes). Exit code 1 when anything failed or errored,
-or when no test ran at all. ``--suite DIR NAME`` prints one suite's counts. Suites named after the folder died without results: each one failure.
+or when no test ran at all. ``--suite DIR NAME`` prints one suite's counts. Suites named after the
+folder died without results: each one failure.
 """
 import glob
 import os

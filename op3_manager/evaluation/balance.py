@@ -116,12 +116,14 @@ class BalanceJudge:
             'zmp_worst_excursion_m': float(max(self.zmp_worst, 0.0)) if np.isfinite(self.zmp_worst) else None,
             'samples_without_zmp': self.samples_without_zmp,
             'max_torso_tilt_deg': self.max_tilt,
-            'min_torso_height_standing_m': None if not np.isfinite(self.min_height_standing) else float(self.min_height_standing),
+            'min_torso_height_standing_m': (float(self.min_height_standing) if np.isfinite(self.min_height_standing)
+                                            else None),
             'max_sole_tilt_in_contact_deg': dict(self.max_sole_tilt),
             'non_sole_ground_contacts': sorted(self.non_sole_contacts),
         }
+        lowest = out['min_torso_height_standing_m']
         fell = bool(self.non_sole_contacts) or self.max_tilt > self.p['max_tilt_deg'] or (
-            out['min_torso_height_standing_m'] is not None and out['min_torso_height_standing_m'] < self.p['min_torso_height'])
+            lowest is not None and lowest < self.p['min_torso_height'])
         out['fell'] = fell
         landings = []
         if self.walk_start is not None:
@@ -136,8 +138,8 @@ class BalanceJudge:
                                  'error_m': None if actual is None else float(np.linalg.norm(actual - planned))})
             out['distance_walked_m'] = float(np.linalg.norm(self.last_walk_middle - self.start_middle))
         out['landings'] = landings
-        out['steps_taken'] = sum(1 for l in landings if l['landed'] is not None)
-        errors = [l['error_m'] for l in landings if l['error_m'] is not None]
+        out['steps_taken'] = sum(1 for landing in landings if landing['landed'] is not None)
+        errors = [landing['error_m'] for landing in landings if landing['error_m'] is not None]
         out['max_landing_error_m'] = max(errors) if errors else None
         out['extra_touchdowns'] = sum(len(v) for v in self.landings.values()) - out['steps_taken']
         out['contact_flickers'] = self.contact_flickers
@@ -146,8 +148,9 @@ class BalanceJudge:
         verdicts = {
             'no_fall': not fell,
             'zmp_inside': out['zmp_inside_ratio'] >= self.p['zmp_inside_ratio'],
-            'landings': bool(landings) and all(e is not None and e <= self.p['landing_tolerance'] for e in
-                                               [l['error_m'] for l in landings]),
+            'landings': bool(landings) and all(
+                landing['error_m'] is not None and landing['error_m'] <= self.p['landing_tolerance']
+                for landing in landings),
             'distance': planned_distance is not None and 'distance_walked_m' in out and
             abs(out['distance_walked_m'] - planned_distance) <= self.p['distance_tolerance'],
         }

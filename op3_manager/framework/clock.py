@@ -50,7 +50,8 @@ class RealTimeClock:
         self.overrun_reset = float(overrun_reset)
         self.min_period = float(min_period)
         if not 0.0 <= self.min_period <= self.period:
-            raise ValueError('min_period %.4f s must be between 0 and the period %.4f s' % (self.min_period, self.period))
+            raise ValueError('min_period %.4f s must be between 0 and the period %.4f s'
+                             % (self.min_period, self.period))
         self.clock = clock
         self.sleep = sleep
         self.start = self.clock()

@@ -70,7 +70,8 @@ class Controller:
             module.owner_of = self._owner_of  # who drives a joint now (read only)
             module.initialize(self.control_cycle * 1000.0, model)
             if module.control_mode not in CONTROL_MODES:
-                raise ValueError('module %s has control mode %r (one of %s)' % (module.name, module.control_mode, CONTROL_MODES))
+                raise ValueError('module %s has control mode %r (one of %s)'
+                                 % (module.name, module.control_mode, CONTROL_MODES))
             bad = [j for j in module.result if j not in self.dxls]
             if bad:
                 raise ValueError('module %s drives unknown joints %s' % (module.name, bad))
@@ -104,7 +105,8 @@ class Controller:
                 sensor.process(self.dxls, self.sensors)
                 self.sensors.update(sensor.result)
             except Exception as exc:  # a sensor module must not stop the loop
-                self._warn_once(('sensor', sensor.name), STATUS_ERROR, sensor.name, 'sensor module raised: %r' % exc, True)
+                self._warn_once(('sensor', sensor.name), STATUS_ERROR, sensor.name, 'sensor module raised: %r' % exc,
+                                True)
         t2 = self.clock()
         self._advance_ownership()
         module_times = {}
@@ -363,7 +365,8 @@ class Controller:
             if not is_finite_number(value):
                 return self.refuse('set_joint_states: position of %s is %r' % (name, value))
             if self.mode != DIRECT_MODE and self.owner[name] != NONE:
-                return self.refuse('set_joint_states: %s is owned by %s (not in direct mode)' % (name, self.owner[name]))
+                return self.refuse('set_joint_states: %s is owned by %s (not in direct mode)'
+                                   % (name, self.owner[name]))
             info = self.model.by_name[name]
             if info.clamp(value) != value:
                 self.report(STATUS_WARN, 'controller', 'set_joint_states: %s %.4f rad beyond [%.4f, %.4f]: clamped'

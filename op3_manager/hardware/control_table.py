@@ -85,7 +85,8 @@ class ControlTableLayout:
     def __init__(self, items_config):
         self.items = {}
         for name, (address, size, access, memory, lo, hi, default) in items_config.items():
-            self.items[name] = Item(name, int(address), int(size), str(access), str(memory), int(lo), int(hi), int(default))
+            self.items[name] = Item(name, int(address), int(size), str(access), str(memory), int(lo), int(hi),
+                                    int(default))
         self.by_address = {item.address: item for item in self.items.values()}
         self.size = max(i.address + i.size for i in self.items.values())
 

@@ -43,7 +43,8 @@ class SimulatedServos:
             raise ValueError('the backend must drive the model joints in the model order')
         self.bank = ServoBank(model.joint_names, self.tables, self.device, servo_cfg)
         if abs(self.bank.period - backend.dt) > 1e-12:
-            raise ValueError('the firmware period (%g s) must equal the physics step (%g s)' % (self.bank.period, backend.dt))
+            raise ValueError('the firmware period (%g s) must equal the physics step (%g s)'
+                             % (self.bank.period, backend.dt))
         q, _ = backend.joint_states()
         for i, table in enumerate(self.bank.tables):
             ticks = int(self.units.rad_to_ticks(q[i]))

@@ -32,7 +32,7 @@ class ServoBank:
         self.i_stall = float(motor['stall_current'])
         self.w_no_load = float(motor['no_load_speed'])
         self.pwm_full = float(motor['pwm_full_scale'])
-        self.p_div, self.i_div, self.d_div = float(fw['p_gain_divisor']), float(fw['i_gain_divisor']), float(fw['d_gain_divisor'])
+        self.p_div, self.i_div, self.d_div = (float(fw['%s_gain_divisor' % k]) for k in 'pid')
         self.period = float(fw['period'])
         u = device['units']
         self.rad_per_tick = float(u['rad_per_tick'])

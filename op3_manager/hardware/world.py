@@ -115,8 +115,8 @@ class PyBulletWorld(JointBackend):
         # PyBullet places the base by its inertial frame, not by the link frame
         dyn = pybullet.getDynamicsInfo(self.body, -1, physicsClientId=c)
         inertial = base @ _pose(dyn[3], dyn[4])
-        pybullet.resetBasePositionAndOrientation(self.body, inertial[:3, 3].tolist(), quaternion_from_matrix(inertial[:3, :3]),
-                                                 physicsClientId=c)
+        pybullet.resetBasePositionAndOrientation(self.body, inertial[:3, 3].tolist(),
+                                                 quaternion_from_matrix(inertial[:3, :3]), physicsClientId=c)
         pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         self.time = 0.0
         self._last_imu_velocity = np.zeros(3)

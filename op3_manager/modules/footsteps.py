@@ -78,8 +78,10 @@ class GaitPlan:
             support = feet[support_side]
             swing_side = 'right' if support_side == 'left' else 'left'
             if target.side != swing_side:
-                raise ValueError('step %d moves the %s foot, but the %s foot is the swing foot' % (i, target.side, swing_side))
-            phases.append(Phase('ss', t, self.t_ss, support, swing_from=feet[swing_side], swing_to=target, step_index=i))
+                raise ValueError('step %d moves the %s foot, but the %s foot is the swing foot'
+                                 % (i, target.side, swing_side))
+            phases.append(Phase('ss', t, self.t_ss, support, swing_from=feet[swing_side], swing_to=target,
+                                step_index=i))
             t += self.t_ss
             feet[swing_side] = target
             last = i == len(self.steps) - 1

@@ -48,8 +48,8 @@ class KinematicController:
         self.lower = model.lower_limits(model.leg_joints)
         self.upper = model.upper_limits(model.leg_joints)
         gains = params['gains']
-        self.gains = np.concatenate([np.full(3, float(gains['com'])), np.full(3, float(gains['torso'])),
-                                     np.full(3, float(gains['swing_position'])), np.full(3, float(gains['swing_orientation']))])
+        self.gains = np.concatenate([np.full(3, float(gains[key]))
+                                     for key in ('com', 'torso', 'swing_position', 'swing_orientation')])
         self.sigma = float(params['sigma'])
         self.base = params.get('integrate_from', 'measured')
         if self.base not in ('measured', 'commanded'):
@@ -102,7 +102,8 @@ class KinematicController:
         torso_world = yaw_matrix(torso_yaw) if torso_rotation is None else torso_rotation
         torso_target = rot @ torso_world
         other_target = sole_from_world @ other_pose_ref
-        v_ref = np.concatenate([rot @ com_vel, np.zeros(3), rot @ other_vel[:3], rot @ np.array([0.0, 0.0, other_vel[3]])])
+        v_ref = np.concatenate([rot @ com_vel, np.zeros(3), rot @ other_vel[:3],
+                                rot @ np.array([0.0, 0.0, other_vel[3]])])
         error = _task_error(task, com_target, torso_target, other_target)
         self.last_error = error
         q_leg = q_measured[self.leg_index] if self.base == 'measured' else self.q_cmd
@@ -112,7 +113,9 @@ class KinematicController:
         goals = self.q_cmd.copy()
         if self.compensate:
             acc = rot @ np.asarray(com_acc, dtype=float) if com_acc is not None and self.use_acceleration else None
-            cop = (sole_from_world @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:3] if zmp is not None and self.use_cop else None
+            cop = None
+            if zmp is not None and self.use_cop:
+                cop = (sole_from_world @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:3]
             goals += self.deflection(q_measured, support, support_weight, acc, cop)
         if self.lead_time > 0.0:  # the servos' lag on a moving goal, led by as much
             goals += self.lead_time * self._lead_mask(support, support_weight) * qdot

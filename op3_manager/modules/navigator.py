@@ -206,4 +206,5 @@ class NavigatorModule(MotionModule):
     def _finish(self, state, reason):
         self.state, self.reason = state, reason
         level = STATUS_INFO if state in ('succeeded', 'preempted') else STATUS_ERROR
-        self.publish_status(level, 'navigation: goal %d %s%s' % (self.goal_id, state, (': ' + reason) if reason else ''))
+        why = (': ' + reason) if reason else ''
+        self.publish_status(level, 'navigation: goal %d %s%s' % (self.goal_id, state, why))

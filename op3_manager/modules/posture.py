@@ -78,7 +78,8 @@ class CoMHeightMotion(MotionModule):
             self.controller.reset(np.array([dxls[n].goal_position for n in self.robot.joint_names]))
             self._motion = {'t': 0.0, 'com0': task.com.copy(), 'com1': com_goal, 'torso0': task.torso_rotation.copy(),
                             'torso1': torso_goal, 'right': task.swing_pose.copy(), 'final': None}
-            self.publish_status(STATUS_INFO, '%s started: CoM height %.3f -> %.3f m' % (self.command, task.com[2], com_goal[2]))
+            self.publish_status(STATUS_INFO, '%s started: CoM height %.3f -> %.3f m'
+                                % (self.command, task.com[2], com_goal[2]))
         if self._motion is None:
             if not self._holding:
                 for name, state in self.result.items():
@@ -114,7 +115,8 @@ class CoMHeightMotion(MotionModule):
 def _posture_params(config, overrides, which):
     c = load_module_config(config, overrides)
     p = c['posture']
-    return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'], kinematic_control=c['kinematic_control'],
+    return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'],
+                kinematic_control=c['kinematic_control'],
                 com_x_offset=p.get('com_x_offset', 0.0), settle_time=p.get('settle_time', 0.5),
                 servo_gains=c.get('servo_gains'))
 

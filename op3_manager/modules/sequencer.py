@@ -31,8 +31,9 @@ class SequencerModule(MotionModule):
         self.t = 0.0
         self.stage = 'wait'
         self.complete = False
-        self.publish_status(STATUS_INFO, 'sequence: wait until %.1f s, stand until %.1f s, walk until %.1f s, sit until %.1f s'
-                            % tuple(self.times[k] for k in ('t_start', 't_stand', 't_walk', 't_sit')))
+        times = tuple(self.times[k] for k in ('t_start', 't_stand', 't_walk', 't_sit'))
+        self.publish_status(STATUS_INFO, 'sequence: wait until %.1f s, stand until %.1f s, walk until %.1f s, '
+                            'sit until %.1f s' % times)
 
     def is_running(self):
         return not self.complete and self.stage != 'wait'

@@ -137,7 +137,10 @@ class WalkingModule(MotionModule):
         if self.estimate is None:
             self._anchor(q)
         left_pose = self.estimate['left']
-        right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose) if q is not None else self.estimate['right']
+        if q is None:
+            right_pose = self.estimate['right']
+        else:
+            right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose)
         return _footstep('left', left_pose), _footstep('right', right_pose)
 
     def stance(self):
@@ -231,7 +234,8 @@ class WalkingModule(MotionModule):
         self._sample_plan()
         self.touchdown = None
         self._done_at = None
-        self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s' % (len(self.plan.steps), self.plan.duration))
+        self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s'
+                            % (len(self.plan.steps), self.plan.duration))
 
     def _apply_stop(self):
         """Keep the steps up to the one under way, then one closing step if the feet are not
@@ -308,7 +312,8 @@ class WalkingModule(MotionModule):
         weight = 1.0
         if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
             span = other_pose[:2, 3] - root.position
-            weight = float(np.clip(1.0 - np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9), 0.0, 1.0))
+            along = np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9)
+            weight = float(np.clip(1.0 - along, 0.0, 1.0))
         # the torso faces between the feet (turning steps turn it half a step at a time)
         torso_yaw = blend_angle(yaw_of(self.feet[root.side]), yaw_of(other_pose), 0.5)
         # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)

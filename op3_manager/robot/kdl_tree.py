@@ -25,7 +25,7 @@ def _kdl_inertia(inertial):
 def build_tree(robot):
     """A kdl.Tree of a urdf_parser_py Robot, rooted at its root link."""
     tree = kdl.Tree(robot.get_root())
-    links = {l.name: l for l in robot.links}
+    links = {link.name: link for link in robot.links}
     for joint in robot.joints:
         origin = _kdl_frame(joint.origin)
         if joint.type in ('revolute', 'continuous'):

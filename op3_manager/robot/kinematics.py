@@ -88,7 +88,7 @@ class Kinematics:
         children = {}
         for joint in robot.joints:
             children.setdefault(joint.parent, []).append(joint)
-        links_by_name = {l.name: l for l in robot.links}
+        links_by_name = {link.name: link for link in robot.links}
         root = robot.get_root()
         order, parent, joint_of, depth = [root], [-1], [None], [0]
         i = 0

@@ -67,7 +67,7 @@ class RobotModel:
     @property
     def total_mass(self):
         """Sum of all link masses (kg)."""
-        return sum(l.inertial.mass for l in self.urdf.links if l.inertial is not None)
+        return sum(link.inertial.mass for link in self.urdf.links if link.inertial is not None)
 
     def init_pose(self):
         """The init pose as an array in joint-table order (rad)."""

@@ -71,6 +71,7 @@ def diagnostics_msg(stamp, summary, name='op3_manager: timing', hardware_id='op3
                 add('%s %s %s (ms)' % (label, name_, key), figures[key])
     status = DiagnosticStatus(level=DiagnosticStatus.WARN if summary['overruns'] else DiagnosticStatus.OK,
                               name=name, hardware_id=hardware_id,
-                              message='%d cycles, period %.3f ms mean' % (summary['cycles'], summary['period_ms']['mean']),
+                              message='%d cycles, period %.3f ms mean'
+                              % (summary['cycles'], summary['period_ms']['mean']),
                               values=values)
     return DiagnosticArray(header=rospy.Header(stamp=stamp), status=[status] + list(extra))

@@ -80,7 +80,8 @@ class ManagerNode:
             'present': self._publisher(topics['present_joint_states'], JointState),
             'goal': self._publisher(topics['goal_joint_states'], JointState),
             'joint_states': self._publisher(topics['joint_states'], JointState),
-            'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10, latch=True),
+            'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10,
+                                       latch=True),
             'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
             'imu': self._publisher(topics['imu'], conv.Imu),
             'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
@@ -113,7 +114,8 @@ class ManagerNode:
         self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
         self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
-        self._ini_pose_at = float(self.manager_cfg.get('ini_pose_delay', 0.5)) if self.manager_cfg.get('ini_pose_at_start') else None
+        self._ini_pose_at = (float(self.manager_cfg.get('ini_pose_delay', 0.5))
+                             if self.manager_cfg.get('ini_pose_at_start') else None)
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
                     % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
                        list(self.controller.modules)))
@@ -150,7 +152,8 @@ class ManagerNode:
         sub(topics['posture_command'], String, lambda m: self.command(lambda: self._posture_command(m.data)))
         rospy.Service(topics['get_present_joint_ctrl_modules'], GetJointModule, self._srv_get_modules)
         rospy.Service(topics['set_present_joint_ctrl_modules'], SetJointModule,
-                      lambda r: SetJointModuleResponse(self.call(lambda: c.set_joint_modules(r.joint_name, r.module_name))))
+                      lambda r: SetJointModuleResponse(
+                          self.call(lambda: c.set_joint_modules(r.joint_name, r.module_name))))
         rospy.Service(topics['set_present_ctrl_modules'], SetModule,
                       lambda r: SetModuleResponse(self.call(lambda: c.enable_module(r.module_name))))
         rospy.Service(topics['load_offset'], LoadOffset,
@@ -262,7 +265,8 @@ class ManagerNode:
     def _transform(self, stamp, parent, child, pose):
         t = TransformStamped()
         t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
-        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = (float(v) for v in pose[:3, 3])
+        translation = t.transform.translation
+        translation.x, translation.y, translation.z = (float(v) for v in pose[:3, 3])
         t.transform.rotation = Quaternion(*quaternion_from_matrix(pose))
         return t
 
@@ -313,7 +317,8 @@ class ManagerNode:
         msg.pose.position = Point(*pose[:3, 3])
         msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
         self.truth_pub['torso'].publish(msg)
-        self.truth_pub['soles'].publish(pose_array(world, stamp, [truth['sole_poses']['left'], truth['sole_poses']['right']]))
+        soles = [truth['sole_poses']['left'], truth['sole_poses']['right']]
+        self.truth_pub['soles'].publish(pose_array(world, stamp, soles))
         if truth['zmp'] is not None:
             self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
         if plan is not None and walker.log:
@@ -357,7 +362,8 @@ class ManagerNode:
                          summary['bus_time_ms']['mean'], summary['stages_ms'].get('cycle', {}).get('p50', math.nan),
                          summary['stages_ms'].get('cycle', {}).get('p99', math.nan)))
         for name, figures in sorted(summary['modules_ms'].items()):
-            rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms' % (name, figures['mean'], figures['p99'], figures['max']))
+            rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms'
+                          % (name, figures['mean'], figures['p99'], figures['max']))
         balance = self.walk_results()
         result = {'timing': summary, 'bus': vars(self.hardware.bus.stats), 'balance': balance,
                   'bus_loss': self.controller.loss_monitor.summary(),

@@ -93,7 +93,8 @@ class WalkToChannel:
     @staticmethod
     def feedback(status, stance):
         return WalkToFeedback(steps_done=status['steps_done'], steps_remaining=status['steps_remaining'],
-                              distance_left=float('nan') if status['distance_left'] is None else status['distance_left'],
+                              distance_left=(float('nan') if status['distance_left'] is None
+                                             else status['distance_left']),
                               state=status['state'])
 
     @staticmethod
@@ -205,7 +206,8 @@ class NavigationInterface:
         self._current = None          # the goal the navigator runs
         rospy.Subscriber(cfg.get('goal_topic', '/move_base_simple/goal'), PoseStamped, self._on_goal_topic)
         self.channels = [ActionChannel(self, cfg.get('action', '/op3/walk_to'), WalkToChannel),
-                         ActionChannel(self, cfg.get('move_base_action', '/move_base'), MoveBaseChannel(self.odom_frame))]
+                         ActionChannel(self, cfg.get('move_base_action', '/move_base'),
+                                       MoveBaseChannel(self.odom_frame))]
         threading.Thread(target=self._run, name='navigation goals', daemon=True).start()
         for channel in self.channels:
             channel.start()
@@ -267,7 +269,8 @@ class NavigationInterface:
     def _send(self, command):
         """Hand a NavigationGoal (or 'cancel') to the navigator in the loop; (ok, reason)."""
         controller = self.node.controller
-        return self.node.manager.submit(lambda: controller.send_command(self.navigator, command)).wait(self.node.timeout)
+        sent = self.node.manager.submit(lambda: controller.send_command(self.navigator, command))
+        return sent.wait(self.node.timeout)
 
     def _status(self):
         navigator = self.node.controller.modules[self.navigator]
@@ -318,8 +321,8 @@ class NavigationInterface:
             except rospy.ROSInterruptException:
                 break
         if request.preempted_by is not None:
-            reason = 'preempted by a newer goal (%s)%s' % (request.preempted_by,
-                                                          (': ' + status['reason']) if status and status['reason'] else '')
+            why = (': ' + status['reason']) if status and status['reason'] else ''
+            reason = 'preempted by a newer goal (%s)%s' % (request.preempted_by, why)
             self.node.command(lambda: self.node.controller.report(STATUS_INFO, 'navigator', 'navigation: ' + reason))
         request.finish(status, reason or (status['reason'] if status else 'failed'))
 

@@ -33,8 +33,10 @@ def text_summary(summary):
         lines.append('hardware process: %.2f ms per cycle mean (p99 %.2f ms); the manager waited for it %.2f ms mean'
                      % (simulation['mean'], simulation['p99'], t['stages_ms']['simulation_wait']['mean']))
     for name, figures in sorted(t['modules_ms'].items()):
-        lines.append('  module %-16s %6d cycles, mean %.3f ms, p99 %.3f ms' % (name, figures['n'], figures['mean'], figures['p99']))
-    lines.append('verdicts: ' + ', '.join('%s %s' % (k, 'ok' if v else 'FAILED') for k, v in b.get('verdicts', {}).items()))
+        lines.append('  module %-16s %6d cycles, mean %.3f ms, p99 %.3f ms'
+                     % (name, figures['n'], figures['mean'], figures['p99']))
+    verdicts = b.get('verdicts', {}).items()
+    lines.append('verdicts: ' + ', '.join('%s %s' % (k, 'ok' if v else 'FAILED') for k, v in verdicts))
     return '\n'.join(lines) + '\n'
 
 

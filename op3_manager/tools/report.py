@@ -156,7 +156,8 @@ def make_report(bag_path, out_dir):
         'cycles_over_deadline': int(np.sum(np.asarray(cycle) > 8.0)),
         'max_zmp_outside_box_m': _box_excursion(t_ref, zmp_ref, t_meas[walking], zmp_meas[walking], box),
         'com_tracking_rms_m': _rms_difference(t_com_ref, com_ref, t_com[in_walk], com_meas[in_walk]),
-        'distance_walked_m': float(np.linalg.norm(com_meas[in_walk][-1, :2] - com_meas[in_walk][0, :2])) if in_walk.any() else None,
+        'distance_walked_m': (float(np.linalg.norm(com_meas[in_walk][-1, :2] - com_meas[in_walk][0, :2]))
+                              if in_walk.any() else None),
         'status_messages': len(run['status']),
     }
     files['summary'] = _summary_page(out_dir, figures, run['status'])
@@ -219,11 +220,12 @@ def _summary_page(out_dir, figures, status):
     lines = [
         'bag: %s' % os.path.basename(figures['bag']),
         'footsteps: %d planned, %d landed' % (figures['planned_footsteps'], figures['landed_footsteps']),
-        'distance walked (measured CoM): %s m' % ('n/a' if figures['distance_walked_m'] is None else '%.3f' % figures['distance_walked_m']),
-        'measured ZMP outside the ZMP box, worst: %s m' % ('n/a' if figures['max_zmp_outside_box_m'] is None else '%.4f' % figures['max_zmp_outside_box_m']),
-        'CoM tracking (RMS, x-y): %s m' % ('n/a' if figures['com_tracking_rms_m'] is None else '%.4f' % figures['com_tracking_rms_m']),
+        'distance walked (measured CoM): %s m' % _fmt(figures['distance_walked_m'], 3),
+        'measured ZMP outside the ZMP box, worst: %s m' % _fmt(figures['max_zmp_outside_box_m'], 4),
+        'CoM tracking (RMS, x-y): %s m' % _fmt(figures['com_tracking_rms_m'], 4),
         'cycles: %d; compute p50 %s ms, p99 %s ms; over the 8 ms deadline: %d'
-        % (figures['cycles'], _fmt(figures['cycle_ms_p50']), _fmt(figures['cycle_ms_p99']), figures['cycles_over_deadline']),
+        % (figures['cycles'], _fmt(figures['cycle_ms_p50']), _fmt(figures['cycle_ms_p99']),
+           figures['cycles_over_deadline']),
         '', 'status messages (first 30):',
     ] + ['  %7.2f s  [%s] %s' % (t, m, text[:80]) for t, _, m, text in status[:30]]
     for i, line in enumerate(lines):
@@ -231,8 +233,8 @@ def _summary_page(out_dir, figures, status):
     return _save(fig, out_dir, 'summary.png')
 
 
-def _fmt(v):
-    return 'n/a' if v is None else '%.2f' % v
+def _fmt(v, digits=2):
+    return 'n/a' if v is None else '%.*f' % (digits, v)
 
 
 def main(argv=None):

@@ -30,9 +30,11 @@ class BadInput(unittest.TestCase):
         cls.status = StatusWatcher()
         cls.present = Collector('/robotis/present_joint_states', JointState)
         cls.modules = Collector('/robotis/present_joint_ctrl_modules', JointCtrlModule)
-        topics = {'enable': ('/robotis/enable_ctrl_module', String), 'joints': ('/robotis/set_joint_ctrl_modules', JointCtrlModule),
+        topics = {'enable': ('/robotis/enable_ctrl_module', String),
+                  'joints': ('/robotis/set_joint_ctrl_modules', JointCtrlModule),
                   'mode': ('/robotis/set_control_mode', String), 'states': ('/robotis/set_joint_states', JointState),
-                  'sync': ('/robotis/sync_write_item', SyncWriteItem), 'table': ('/robotis/write_control_table', WriteControlTable),
+                  'sync': ('/robotis/sync_write_item', SyncWriteItem),
+                  'table': ('/robotis/write_control_table', WriteControlTable),
                   'pose': ('/robotis/base/ini_pose', String)}
         cls.pub = {k: rospy.Publisher(t, m, queue_size=5) for k, (t, m) in topics.items()}
         for name in ('set_present_ctrl_modules', 'set_present_joint_ctrl_modules', 'load_offset'):

@@ -55,7 +55,8 @@ def stance(soles_msg):
 
 def compose(base, rel):
     c, s = math.cos(base[2]), math.sin(base[2])
-    return np.array([base[0] + c * rel[0] - s * rel[1], base[1] + s * rel[0] + c * rel[1], wrap_angle(base[2] + rel[2])])
+    return np.array([base[0] + c * rel[0] - s * rel[1], base[1] + s * rel[0] + c * rel[1],
+                     wrap_angle(base[2] + rel[2])])
 
 
 def relative(base, pose):
@@ -104,7 +105,8 @@ class NavigationGoal(NavigationBase):
         end, _ = stance(cls.soles.last())
         cls.expected = compose(start, (gx, gy, math.radians(gyaw)))
         cls.true_rel = relative(start, end)
-        cls.error = (float(np.hypot(*(end[:2] - cls.expected[:2]))), abs(math.degrees(wrap_angle(end[2] - cls.expected[2]))))
+        cls.error = (float(np.hypot(*(end[:2] - cls.expected[:2]))),
+                     abs(math.degrees(wrap_angle(end[2] - cls.expected[2]))))
         cls.verdicts = json.loads(cls.balance.last().data)
         # odom was fixed (by the manager, at start-up) where the feet stood when the goal came
         r = cls.result

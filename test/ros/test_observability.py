@@ -50,10 +50,13 @@ class Observability(unittest.TestCase):
                 time.sleep(0.2)
             if msg_class is None:
                 continue
-            subs.append(rospy.Subscriber(topic, msg_class, lambda m, t=topic: cls.seen.__setitem__(t, cls.seen.get(t, 0) + 1)))
+            subs.append(rospy.Subscriber(topic, msg_class,
+                                         lambda m, t=topic: cls.seen.__setitem__(t, cls.seen.get(t, 0) + 1)))
         summary = os.path.join(cls.results, 'summary.json')
         started = time.time()
-        while not (os.path.exists(summary) and os.path.getmtime(summary) >= started - 60) and time.monotonic() < deadline + 240:
+        def summary_written():
+            return os.path.exists(summary) and os.path.getmtime(summary) >= started - 60
+        while not summary_written() and time.monotonic() < deadline + 240:
             time.sleep(0.5)
         for s in subs:
             s.unregister()

@@ -121,7 +121,8 @@ def test_a_module_that_raises_is_disabled_and_its_joints_hold(model):
     ctl.enable_module('a')
     cycle(hw, ctl, 6)
     statuses = ctl.drain_statuses()
-    assert any(level == STATUS_ERROR and module == 'a' and 'raised RuntimeError' in text for level, module, text in statuses)
+    assert any(level == STATUS_ERROR and module == 'a' and 'raised RuntimeError' in text
+               for level, module, text in statuses)
     assert 'a' not in ctl.enabled and ctl.owner['l_knee'] == 'none'
     cycle(hw, ctl, 3)  # still cycling, joint held where it was
     assert a.calls == 4

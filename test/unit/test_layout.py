@@ -24,7 +24,8 @@ def test_every_yaml_and_launch_file_parses():
     for path in glob.glob(os.path.join(ROOT, 'config', '*.yaml')):
         with open(path) as f:
             assert isinstance(yaml.safe_load(f), dict), path
-    for path in glob.glob(os.path.join(ROOT, 'launch', '*.launch')) + glob.glob(os.path.join(ROOT, 'test', 'ros', '*.test')):
+    launch_files = glob.glob(os.path.join(ROOT, 'launch', '*.launch'))
+    for path in launch_files + glob.glob(os.path.join(ROOT, 'test', 'ros', '*.test')):
         assert ET.parse(path).getroot().tag == 'launch', path
 
 

@@ -217,5 +217,6 @@ def test_robot_description_drops_only_the_root_links_inertia():
     inertial = {link.get('name'): link.find('inertial') is not None for link in original.iter('link')}
     kept = {link.get('name'): link.find('inertial') is not None for link in published.iter('link')}
     assert inertial['body_link'] and not kept['body_link']
-    assert {k: v for k, v in kept.items() if k != 'body_link'} == {k: v for k, v in inertial.items() if k != 'body_link'}
+    others = [name for name in inertial if name != 'body_link']
+    assert {k: kept[k] for k in others} == {k: inertial[k] for k in others}
     assert len(list(published.iter('joint'))) == len(list(original.iter('joint')))

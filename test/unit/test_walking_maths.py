@@ -86,7 +86,8 @@ def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(
         worst_residual = max(worst_residual, mpc.stability_residual(state, tail, z))
         assert np.all(z >= lo - 1e-9) and np.all(z <= hi + 1e-9)
         if k % 40 == 0:
-            worst_difference = max(worst_difference, np.abs(z - solve_independently(mpc, state, last, refs, lo, hi, tail)).max())
+            reference = solve_independently(mpc, state, last, refs, lo, hi, tail)
+            worst_difference = max(worst_difference, np.abs(z - reference).max())
             compared += 1
         state, last = lip.step(state, z[0]), z[0]
     assert compared > 20
@@ -140,6 +141,7 @@ def test_the_deflection_stiffness_follows_the_leg_servos_p_gain():
     walking = cfg.load_yaml('walking.yaml')
     device = cfg.load_yaml('xm430_w350.yaml')
     p = walking['servo_gains']['legs']['p']
-    per_tick = p / device['firmware']['p_gain_divisor'] / device['motor']['pwm_full_scale'] * device['motor']['stall_torque']
+    motor = device['motor']
+    per_tick = p / device['firmware']['p_gain_divisor'] / motor['pwm_full_scale'] * motor['stall_torque']
     stiffness = per_tick / device['units']['rad_per_tick']
     assert walking['kinematic_control']['deflection_compensation']['stiffness'] == pytest.approx(stiffness, rel=5e-3)
