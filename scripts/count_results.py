@@ -76,7 +76,12 @@ def main(results_dir, broken_suites):
     pytest_file = os.path.join(results_dir, 'pytest.xml')
     totals = list(suite_counts(pytest_file)) if os.path.exists(pytest_file) else [0, 0, 0]
     for path in sorted(glob.glob(os.path.join(results_dir, '**', 'rostest-*.xml'), recursive=True)):
-        for i, n in enumerate(rostest_counts(path)):
+        try:
+            counts = rostest_counts(path)
+        except ET.ParseError as exc:   # a suite killed while it wrote its results
+            print('%s is unreadable (%s): counted as one failure' % (os.path.basename(path), exc))
+            counts = (0, 1, 0)
+        for i, n in enumerate(counts):
             totals[i] += n
     passed, failed, skipped = totals
     failed += len(broken_suites)
