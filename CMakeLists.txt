@@ -16,6 +16,7 @@ add_message_files(FILES
   StatusMsg.msg
   SyncWriteItem.msg
   WriteControlTable.msg
+  Push.msg
 )
 
 add_service_files(FILES
@@ -23,6 +24,7 @@ add_service_files(FILES
   SetJointModule.srv
   SetModule.srv
   LoadOffset.srv
+  ApplyBodyWrench.srv
 )
 
 add_action_files(FILES

@@ -14,6 +14,9 @@ manager:
     - name: walking_module
       module: op3_manager.modules.walking:WalkingModule
       params: {config: walking.yaml}
+    - name: fall_guard
+      module: op3_manager.modules.fall_guard:FallGuardModule
+      params: {config: walking.yaml}
     - name: navigator
       module: op3_manager.modules.navigator:NavigatorModule
       params: {config: walking.yaml}

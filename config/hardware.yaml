@@ -52,6 +52,10 @@ hardware:
     solver_iterations: 50
     spawn_clearance: 0.0        # m between the soles and the ground at spawn (0: resting)
     fall_height: 0.12           # m: a torso below this counts as fallen
+    disturbances:               # pushes (/op3/sim/apply_body_wrench): what a request may ask
+      max_force: 100.0          # N
+      max_torque: 20.0          # N.m
+      max_duration: 5.0         # s
     imu:
       gyro_noise: 0.0           # rad/s, standard deviation
       gyro_bias: [0.0, 0.0, 0.0]

@@ -31,6 +31,9 @@ manager:
     - name: walking_module
       module: op3_manager.modules.walking:WalkingModule
       params: {config: walking.yaml}
+    - name: fall_guard
+      module: op3_manager.modules.fall_guard:FallGuardModule
+      params: {config: walking.yaml}
     - name: navigator
       module: op3_manager.modules.navigator:NavigatorModule
       params: {config: walking.yaml}
@@ -43,6 +46,12 @@ ros:
   odom_frame_id: odom
   ground_truth_every: 2      # cycles between odometry, ground-truth, walking-reference and tf messages (62.5 Hz)
   markers_every: 5           # ground-truth publications between MarkerArray messages (12.5 Hz)
+  simulation:                # only the simulated robot has these (pushes: hardware.world.disturbances)
+    apply_body_wrench: /op3/sim/apply_body_wrench   # op3_manager/ApplyBodyWrench (Gazebo's fields)
+    pushes_topic: /op3/sim/pushes                   # op3_manager/Push, latched: every push accepted
+    markers_topic: /op3/markers                     # an arrow for each push
+    reset: /op3/sim/reset                           # std_srvs/Empty: back at the start in the init pose
+    fall_guard: fall_guard                          # the module that lets go of the joints at a reset
   navigation:
     action: /op3/walk_to       # op3_manager/WalkTo
     goal_topic: /move_base_simple/goal   # rviz's 2D Nav Goal: the same behaviour, no feedback

@@ -77,3 +77,8 @@ navigation:
   position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)
   yaw_tolerance_deg: 1.0    # a side walk can end 1.9 deg turned: one short turn in place corrects it
   max_corrections: 2         # short correcting walks when the stance is beyond the tolerances
+fall_guard:                  # modules/fall_guard.py: a fall, from the IMU alone, and the safe stop
+  tilt_deg: 30.0             # degrees of torso tilt (the IMU's z axis from the vertical) that is a fall
+                             # (the largest pushes the robot survives tilt it 11-16 degrees)
+  safe_gains: {p: 100, i: 0, d: 0}   # every servo holds where it is with an eighth of the init file's
+                                     # stiffness: compliant on the ground, still holding, torque on

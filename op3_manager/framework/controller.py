@@ -112,7 +112,7 @@ class Controller:
         module_times = {}
         if self.mode == MOTION_MODE:
             for name, module in self.modules.items():
-                if name not in self.enabled:
+                if name not in self.enabled and not module.supervisor:
                     continue
                 start = self.clock()
                 try:
@@ -166,6 +166,9 @@ class Controller:
         """A module's request to enable another module or to pass it a command."""
         if kind == 'enable':
             self.enable_module(target)
+            return
+        if kind == 'takeover':
+            self.take_over(target)
             return
         requester = self.modules.get(origin)
         if target not in self.modules:
@@ -294,6 +297,21 @@ class Controller:
             new_owner[joint] = module_name
         self.explicitly_enabled.add(module_name)
         self._request(new_owner)
+        return True, 'ok'
+
+    def take_over(self, module_name):
+        """Give a module every joint it can drive at once: the modules that lose joints are told
+        to stop and switched out in this cycle, without waiting for them (a safety stop)."""
+        new_owner = dict(self.owner)
+        for joint in self.modules[module_name].result:
+            new_owner[joint] = module_name
+        losing = {self.owner[j] for j in self.joint_names if self.owner[j] != new_owner[j] and self.owner[j] != NONE}
+        for name in losing:
+            self.modules[name].stop()
+        self.explicitly_enabled.add(module_name)
+        self._pending = (new_owner, set(), 0)   # nobody to wait for
+        self._advance_ownership()
+        self.report(STATUS_WARN, 'controller', '%s took every joint at once from %s' % (module_name, sorted(losing)))
         return True, 'ok'
 
     def _request(self, new_owner):

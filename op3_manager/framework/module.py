@@ -46,9 +46,12 @@ class MotionModule:
     Subclasses set ``self.result`` (joint name -> DynamixelState) in ``initialize`` for every
     joint they can drive, and update the goals in ``process``. Parameters come from the
     module's YAML entry as keyword arguments.
+    A ``supervisor`` module (a safety monitor) runs every cycle of motion mode, whether or not it
+    owns joints.
     """
 
     control_mode = 'position'
+    supervisor = False
 
     def __init__(self, name, **params):
         self.name = name
@@ -108,6 +111,11 @@ class MotionModule:
     def drain_statuses(self):
         out, self._statuses = self._statuses, []
         return out
+
+    def request_takeover(self):
+        """Take every joint in ``result`` at once, without the stop-and-wait handshake (a
+        safety stop: the modules losing joints are disabled in the same cycle)."""
+        self._requests.append(('takeover', self.name, None))
 
     def request_enable(self, module_name):
         """Ask the controller to give ``module_name`` its joints (as ROBOTIS modules do by

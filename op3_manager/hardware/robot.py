@@ -46,17 +46,35 @@ class SimulatedServos:
             raise ValueError('the firmware period (%g s) must equal the physics step (%g s)'
                              % (self.bank.period, backend.dt))
         q, _ = backend.joint_states()
-        for i, table in enumerate(self.bank.tables):
-            ticks = int(self.units.rad_to_ticks(q[i]))
-            table.set('present_position', ticks)
-            table.set('goal_position', ticks)
-            self.bank._refresh(i, 'goal_position')
+        self._hold(q)
+        # a world put back in a pose (a simulation reset): the servos hold that pose, errors cleared
+        getattr(backend, 'reset_listeners', []).append(self.restart)
         if servo_cfg.get('torque_on_at_start', True):
             for table in self.tables.values():
                 table.write('torque_enable', 1)
         self.time = 0.0
         self.peak_speed = np.zeros(len(model.joint_names))
         self.peak_torque = np.zeros(len(model.joint_names))
+
+    def _hold(self, q):
+        """Present and goal positions at the joint pose q (rad)."""
+        for i, table in enumerate(self.bank.tables):
+            ticks = int(self.units.rad_to_ticks(q[i]))
+            table.set('present_position', ticks)
+            table.set('goal_position', ticks)
+            self.bank._refresh(i, 'goal_position')
+
+    def restart(self, q):
+        """After the world put the joints at q (rad): hold q; hardware errors cleared (as a reboot
+        would), the torque as it was, the overload timers at zero."""
+        self._hold(q)
+        for i, table in enumerate(self.bank.tables):
+            if table.get('hardware_error_status'):
+                torque = table.get('torque_enable')
+                self.bank.reboot(i)
+                table.set('torque_enable', torque)
+                self.bank._refresh(i, 'torque_enable')
+        self.bank.at_limit_time[:] = 0.0
 
     def run_cycle(self, duration):
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""

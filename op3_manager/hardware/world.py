@@ -12,6 +12,7 @@ import numpy as np
 import pybullet
 
 from op3_manager import config as cfg
+from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Disturbances
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
@@ -74,13 +75,14 @@ class PyBulletWorld(JointBackend):
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
                                            forces=[0.0] * len(self.joint_ids), physicsClientId=c)
         self.kinematics = Kinematics(model)
+        self.disturbances = Disturbances(DisturbanceLimits.from_config(world_cfg['disturbances']))
+        self.reset_listeners = []     # called with q after a reset (the servos hold the new pose)
         self.reset(model.init_pose() if initial_q is None else initial_q)
         imu = world_cfg.get('imu', {})
         self.imu_rng = np.random.default_rng(int(imu.get('seed', 0)))
         self.gyro_noise = float(imu.get('gyro_noise', 0.0))
         self.gyro_bias = np.asarray(imu.get('gyro_bias', [0.0, 0.0, 0.0]), dtype=float)
         self.acc_noise = float(imu.get('acc_noise', 0.0))
-        self._push = None
 
     def _add_armature(self, armature):
         c = self.client
@@ -119,9 +121,12 @@ class PyBulletWorld(JointBackend):
                                                  quaternion_from_matrix(inertial[:3, :3]), physicsClientId=c)
         pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         self.time = 0.0
+        self.disturbances.clear()
         self._last_imu_velocity = np.zeros(3)
         self._imu_state = (None, None)
         self.specific_force = np.array([0.0, 0.0, float(self.cfg['gravity'])])
+        for listener in self.reset_listeners:
+            listener(q)
 
     # ----------------------------------------------------------------- JointBackend
     def joint_states(self):
@@ -133,15 +138,23 @@ class PyBulletWorld(JointBackend):
                                            forces=list(torques), physicsClientId=self.client)
 
     def substep(self):
-        if self._push is not None:
-            force, remaining = self._push
-            com, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-            pybullet.applyExternalForce(self.body, -1, force.tolist(), list(com), pybullet.WORLD_FRAME,
-                                        physicsClientId=self.client)
-            remaining -= self.dt
-            self._push = (force, remaining) if remaining > 1e-12 else None
+        for wrench in self.disturbances.active(self.time):
+            self._apply(wrench)
         pybullet.stepSimulation(physicsClientId=self.client)
         self.time += self.dt
+
+    def _apply(self, wrench):
+        """One physics step of a BodyWrench: force at its point and torque, in world axes."""
+        c = self.client
+        link = self.link_pose(wrench.link)
+        axes = np.eye(3) if wrench.reference_frame == 'world' else self.link_pose(wrench.reference_frame)[:3, :3]
+        point = link[:3, :3] @ np.asarray(wrench.point, dtype=float) + link[:3, 3]
+        index = self.link_index[wrench.link]
+        pybullet.applyExternalForce(self.body, index, (axes @ np.asarray(wrench.force, dtype=float)).tolist(),
+                                    point.tolist(), pybullet.WORLD_FRAME, physicsClientId=c)
+        if any(wrench.torque):
+            pybullet.applyExternalTorque(self.body, index, (axes @ np.asarray(wrench.torque, dtype=float)).tolist(),
+                                         pybullet.WORLD_FRAME, physicsClientId=c)
 
     def end_cycle(self, cycle_dt):
         """Refresh the accelerometer from the IMU link's velocity change over the cycle."""
@@ -287,10 +300,24 @@ class PyBulletWorld(JointBackend):
             'com': com,
         }
 
+    def apply_body_wrench(self, link, reference_frame, point, force, torque, delay, duration):
+        """Queue a wrench on ``link`` (see disturbances.py) from ``delay`` s after this world's
+        present time, for ``duration`` s; returns the BodyWrench, or raises WrenchRefused."""
+        wrench = BodyWrench(str(link), str(reference_frame), tuple(float(v) for v in point),
+                            tuple(float(v) for v in force), tuple(float(v) for v in torque),
+                            self.time + max(float(delay), 0.0), float(duration))
+        self.disturbances.add(wrench, self.link_index)
+        return wrench
+
+    def base_com_in_link(self):
+        """The torso link's centre of mass in its own frame (m)."""
+        return -self._base_from_inertial[:3, :3].T @ self._base_from_inertial[:3, 3]
+
     def push(self, force, duration):
-        """Push the torso with a world-frame force (N) at its centre of mass for duration (s);
-        an impulse is a force over one physics step (impulse / dt)."""
-        self._push = (np.asarray(force, dtype=float), float(duration))
+        """Push the torso with a world-frame force (N) at its centre of mass for duration (s),
+        from now; an impulse is a force over one physics step (impulse / dt)."""
+        return self.apply_body_wrench(self.model.base_link, 'world', self.base_com_in_link(), force,
+                                      (0.0, 0.0, 0.0), 0.0, duration)
 
     def close(self):
         if self.client is not None:

@@ -21,6 +21,12 @@ from op3_manager.robot.kinematics import wrap_angle
 ACTIVE = ('accepted', 'standing', 'walking', 'sitting')
 
 
+@dataclass(frozen=True)
+class Abort:
+    """End the goal under way at once, failed, with ``reason`` (a fall: the fall guard sends it)."""
+    reason: str
+
+
 @dataclass
 class NavigationGoal:
     x: float
@@ -32,7 +38,7 @@ class NavigationGoal:
 
 class NavigatorModule(MotionModule):
     def __init__(self, name, config='walking.yaml', overrides=None, stand='stand_module', walk='walking_module',
-                 sit='sit_module', leg_joint='l_knee'):
+                 sit='sit_module', leg_joint='l_knee', guard='fall_guard'):
         super().__init__(name)
         p = load_module_config(config, overrides)['navigation']
         self.position_tolerance = float(p['position_tolerance'])
@@ -40,6 +46,7 @@ class NavigatorModule(MotionModule):
         self.max_corrections = int(p['max_corrections'])
         self.names = {'stand': stand, 'walk': walk, 'sit': sit}
         self.leg_joint = leg_joint
+        self.guard = guard
         self.goal = None              # the goal in odom: (x, y, yaw)
         self.state = 'idle'
         self.reason = ''
@@ -57,6 +64,11 @@ class NavigatorModule(MotionModule):
 
     # ----------------------------------------------------------------- interface
     def handle_command(self, command):
+        if isinstance(command, Abort):
+            if self.state not in ACTIVE:
+                raise ValueError('no goal to abort')
+            self._finish('aborted', command.reason)
+            return 'navigation: goal %d aborted' % self.goal_id
         if command == 'cancel':
             if self.state not in ACTIVE:
                 raise ValueError('no goal to cancel')
@@ -66,6 +78,9 @@ class NavigatorModule(MotionModule):
             raise ValueError('unknown navigation command %r (a NavigationGoal or cancel)' % (command,))
         if self.state in ACTIVE:
             raise ValueError('goal %d is still running; cancel it first' % self.goal_id)
+        guard = self.peer(self.guard)
+        if guard is not None and guard.fallen is not None:
+            raise ValueError('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
         values = (command.x, command.y, command.yaw)
         if not all(is_finite_number(v) for v in values):
             raise ValueError('the goal (%r, %r, %r) is not a finite pose' % values)

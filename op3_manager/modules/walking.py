@@ -50,6 +50,7 @@ class WalkingModule(MotionModule):
         # IMU yaw) whatever feet the controller works from; kept from walk to walk
         self.estimate = None
         self._imu_yaw_offset = None
+        self._reanchor_calls = 0
         self._last_q = None
         self._pending_plan = None
         self.t = 0.0
@@ -72,6 +73,23 @@ class WalkingModule(MotionModule):
                             max_iter_inner=int(p.get('mpc_max_iter_inner', 50))) for _ in range(2)]
         self.box = np.asarray(p['zmp_box'], dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
+
+    def on_module_disable(self):
+        """The module lost its joints (a safety stop took them at once): the walk is abandoned."""
+        if self.plan is not None:
+            done, total = self.progress()
+            self.publish_status(STATUS_WARN, 'walking: abandoned after %d of %d steps: the module lost its joints'
+                                % (done, total))
+            self.finished_plan, self.plan = self.plan, None
+        self._start_requested = self._stop_requested = False
+
+    def reset_odometry(self, settle_calls=30):
+        """The world put the robot somewhere else (a simulation reset): odom is fixed again where
+        the feet stand, as at start-up, over the next ``settle_calls`` odometry calls (the joints
+        read in the cycle of the reset are still the old pose's)."""
+        self.estimate = None
+        self._imu_yaw_offset = None
+        self._reanchor_calls = int(settle_calls)
 
     def close(self):
         """Free the two QP solvers (compiled objects) before the interpreter ends."""
@@ -175,7 +193,8 @@ class WalkingModule(MotionModule):
         about z so that its yaw matches the chain's when the odom frame was fixed."""
         q = np.asarray(q, dtype=float)
         self._last_q = q
-        if self.estimate is None:
+        if self.estimate is None or self._reanchor_calls > 0:
+            self._reanchor_calls = max(self._reanchor_calls - 1, 0)
             self._anchor(q)
         side = self._root(self.plan.phase_at(self.t))[0].side if self.plan is not None else 'left'
         sole = self.estimate[side]

@@ -27,12 +27,14 @@ from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
+from op3_manager.modules.navigator import Abort
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
 from op3_manager.robot.kinematics import inverse_transform, quaternion_from_matrix
 from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
+from op3_manager.ros.simulation import SimulationInterface
 from op3_manager.ros.visualization import pose_array, walk_markers
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
                              SetJointModuleResponse, SetModule, SetModuleResponse)
@@ -90,6 +92,7 @@ class ManagerNode:
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
         eval_cfg = load_section('evaluation.yaml', 'evaluation', '~evaluation')
+        self.eval_cfg = eval_cfg
         self.judge = BalanceJudge(self.model.sole_size, eval_cfg)
         self.truth_pub = {
             'torso': self._publisher('/op3/ground_truth/torso_pose', PoseStamped),
@@ -112,6 +115,7 @@ class ManagerNode:
         self._published_plan = None
         self.walk_plans = {}      # walk id -> its (latest) plan, for the summary
         self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
+        self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
         self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = (float(self.manager_cfg.get('ini_pose_delay', 0.5))
@@ -327,6 +331,21 @@ class ManagerNode:
             self.truth_pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
             self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *com_ref))
             self.truth_pub['phase'].publish(String('%s %d' % (phase, step)))
+
+    def restart_episode(self):
+        """After a simulation reset (in the loop): the goal under way ends, the odometry and the
+        judge start again, and the base module brings the robot to its init pose, as at start-up."""
+        navigation = self.ros_cfg['navigation']
+        navigator = self.controller.modules.get(navigation.get('navigator', 'navigator'))
+        if navigator is not None and navigator.is_running():
+            self.controller.send_command(navigator.name, Abort('the world was reset'))
+        walker = self.controller.modules.get(navigation.get('walker', 'walking_module'))
+        if walker is not None:
+            walker.reset_odometry()
+        self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
+        self.walk_plans = {}
+        self._published_landings = 0
+        self._base_pose('ini_pose')
 
     def walk_results(self):
         """The judge's summary against the plans of every walk of the run (footsteps in odom,

@@ -12,7 +12,7 @@ from op3_manager.robot.support import support_polygon
 COLORS = {
     'com_ref': (0.1, 0.6, 1.0, 1.0), 'com': (0.0, 0.2, 0.9, 1.0), 'zmp_ref': (1.0, 0.6, 0.0, 1.0),
     'zmp': (0.9, 0.1, 0.1, 1.0), 'support': (0.1, 0.9, 0.2, 1.0), 'planned': (0.8, 0.8, 0.2, 0.5),
-    'landed': (0.2, 0.9, 0.9, 0.8), 'swing': (0.9, 0.2, 0.9, 1.0),
+    'landed': (0.2, 0.9, 0.9, 0.8), 'swing': (0.9, 0.2, 0.9, 1.0), 'push': (1.0, 0.1, 0.6, 1.0),
 }
 
 
@@ -91,3 +91,12 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
                            for t in np.linspace(0.0, phase.duration, 20)]
             markers.append(line)
     return MarkerArray(markers=markers)
+
+
+def push_arrow(frame, stamp, point, force, lifetime, metres_per_newton=0.01):
+    """An arrow ending at ``point`` (world, m) along ``force`` (world, N), shown ``lifetime`` s."""
+    m = _marker('push', 0, Marker.ARROW, frame, stamp, COLORS['push'], (0.01, 0.02, 0.03))
+    tail = np.asarray(point, dtype=float) - metres_per_newton * np.asarray(force, dtype=float)
+    m.points = [_point(tail), _point(point)]
+    m.lifetime.secs, m.lifetime.nsecs = int(lifetime), int(round((lifetime % 1.0) * 1e9))
+    return m

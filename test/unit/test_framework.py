@@ -396,3 +396,50 @@ def test_controller_reports_lost_packets_aggregated(model):
         statuses += [s for s in controller.drain_statuses() if s[1] == 'bus']
     assert 1 <= len(statuses) <= 5
     assert hw.bus.stats.lost_packets > 1000 and controller.loss_monitor.total_lost > 1000
+
+
+def _tilted(deg):
+    """IMU sensor items of an orientation tilted ``deg`` about x."""
+    half = math.radians(deg) / 2
+    return {'imu_qx': math.sin(half), 'imu_qy': 0.0, 'imu_qz': 0.0, 'imu_qw': math.cos(half)}
+
+
+def test_the_imu_tilt_is_the_angle_of_its_z_axis_from_the_vertical():
+    from op3_manager.modules.fall_guard import imu_tilt
+    assert imu_tilt(_tilted(0.0)) == pytest.approx(0.0)
+    assert math.degrees(imu_tilt(_tilted(40.0))) == pytest.approx(40.0)
+    assert imu_tilt({}) is None
+
+
+def test_a_fall_takes_every_joint_at_once_at_low_gains_and_a_clear_gives_them_up(model):
+    """A walking module that would keep running for seconds after stop(): the fall guard takes
+    its joints in the cycle of the fall, reports what it measured, and holds at low gains."""
+    from op3_manager.modules.fall_guard import FallGuardModule
+    walker = Recorder('walker', model.joint_names, run_after_stop=10000)
+    guard = FallGuardModule('fall_guard')
+    hw, ctl = make(model, [walker, guard])
+    ctl.enable_module('walker')
+    cycle(hw, ctl, 3)
+    assert set(ctl.owner.values()) == {'walker'}
+    for tilt in (10.0, 25.0, 29.0):                    # leaning, not fallen
+        ctl.process(_tilted(tilt))
+        hw.bus.cycle(CYCLE)
+    assert guard.fallen is None and set(ctl.owner.values()) == {'walker'}
+    ctl.drain_statuses()
+    ctl.process(_tilted(35.0))
+    hw.bus.cycle(CYCLE)
+    assert set(ctl.owner.values()) == {'fall_guard'}   # in the same cycle, no handshake
+    statuses = ctl.drain_statuses()
+    assert any(level == STATUS_ERROR and 'fall detected: torso tilt 35.0 deg' in text for level, _, text in statuses)
+    assert 'walker' not in ctl.enabled and walker.stopping is not None
+    cycle(hw, ctl, 2)
+    assert all(hw.servos.tables[j].get('position_p_gain') == 100 for j in model.joint_names)
+    ctl.enable_module('walker')                        # nobody takes a fallen robot's joints...
+    cycle(hw, ctl, 5)
+    assert set(ctl.owner.values()) == {'fall_guard'}
+    guard.clear()                                      # ...until the robot is back on its feet
+    cycle(hw, ctl, 2)
+    assert set(ctl.owner.values()) == {'walker'}
+    ctl.process(_tilted(35.0))                         # and it is guarded again
+    hw.bus.cycle(CYCLE)
+    assert set(ctl.owner.values()) == {'fall_guard'}

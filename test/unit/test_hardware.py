@@ -1,4 +1,6 @@
 """The hardware layer: XM430-W350 servos, the 2 Mbps bus, the PyBullet world (no ROS master)."""
+import re
+
 import numpy as np
 import pytest
 
@@ -314,3 +316,61 @@ def test_hardware_process_reads_what_the_hardware_in_process_reads(model):
     finally:
         local.close()
         remote.close()
+
+
+def test_a_wrench_request_is_refused_with_its_reason():
+    from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, WrenchRefused, check
+    limits = DisturbanceLimits(max_force=100.0, max_torque=20.0, max_duration=5.0)
+    links = {'body_link': -1, 'r_el_link': 5}
+
+    def wrench(**change):
+        values = dict(link='body_link', reference_frame='world', point=(0.0, 0.0, 0.0), force=(10.0, 0.0, 0.0),
+                      torque=(0.0, 0.0, 0.0), start=0.0, duration=0.1)
+        values.update(change)
+        return BodyWrench(**values)
+    check(wrench(), links, limits)
+    check(wrench(reference_frame='r_el_link', duration=5.0), links, limits)
+    for change, phrase in [({'link': 'tail_link'}, "unknown link 'tail_link'"),
+                           ({'reference_frame': 'map'}, "unknown reference frame 'map'"),
+                           ({'force': (float('nan'), 0.0, 0.0)}, 'NaN'),
+                           ({'force': (80.0, 80.0, 0.0)}, '113.1 N is over the 100 N'),
+                           ({'torque': (0.0, 0.0, 25.0)}, 'torque of 25.0 N.m'),
+                           ({'duration': -0.1}, 'outside [0, 5.0] s'), ({'duration': 5.5}, 'outside [0, 5.0] s')]:
+        with pytest.raises(WrenchRefused, match=re.escape(phrase)):
+            check(wrench(**change), links, limits)
+
+
+def test_a_wrench_acts_from_its_start_for_its_duration_only(model):
+    hw = build_hardware(model, load_hardware_config())
+    run(hw, 0.5)
+    x0 = hw.world.torso_pose()[0, 3]
+    com = hw.world.base_com_in_link()
+    hw.world.apply_body_wrench('body_link', 'world', com, (15.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.2, 0.1)
+    run(hw, 0.2)
+    assert abs(hw.world.torso_pose()[0, 3] - x0) < 1e-4            # not started yet
+    assert len(hw.world.disturbances.active(hw.world.time)) == 1
+    run(hw, 0.2)
+    assert hw.world.torso_pose()[0, 3] - x0 > 0.005                 # pushed forward
+    assert hw.world.disturbances.pending == []                      # over and forgotten
+    hw.close()
+
+
+def test_a_wrench_in_a_links_axes_is_that_links_rotation_of_the_world_one(model):
+    """The same push given in world axes and in the axes of a turned link (the left knee's):
+    the robot moves the same (the link turns a little during the push: within 1 mm of 6 mm)."""
+    ends = []
+    for frame in ('world', 'l_knee_link'):
+        hw = build_hardware(model, load_hardware_config())
+        run(hw, 0.5)
+        start = hw.world.torso_pose()[:3, 3]
+        force = np.array([15.0, 0.0, 0.0])
+        if frame != 'world':
+            rotation = hw.world.link_pose(frame)[:3, :3]
+            assert abs(rotation[0, 0]) < 0.9          # a turned frame, or the test proves nothing
+            force = rotation.T @ force
+        hw.world.apply_body_wrench('body_link', frame, hw.world.base_com_in_link(), force, (0.0, 0.0, 0.0), 0.0, 0.1)
+        run(hw, 0.2)
+        ends.append(hw.world.torso_pose()[:3, 3] - start)
+        hw.close()
+    assert ends[0][0] > 0.005
+    assert np.linalg.norm(ends[1] - ends[0]) < 0.001

@@ -14,6 +14,9 @@ manager:
     - name: walking_module
       module: op3_manager.modules.walking:WalkingModule
       params: {config: walking.yaml, overrides: {walking: {steps_in_place: 1, steps_forward: 28}}}
+    - name: fall_guard
+      module: op3_manager.modules.fall_guard:FallGuardModule
+      params: {config: walking.yaml}
     - name: sequencer
       module: op3_manager.modules.sequencer:SequencerModule
       params: {config: walking.yaml, overrides: {sequencer: {t_start: 4.6, t_stand: 8.0, t_walk: 29.0, t_sit: 33.0}}}
