@@ -82,3 +82,5 @@ fall_guard:                  # modules/fall_guard.py: a fall, from the IMU alone
                              # (the largest pushes the robot survives tilt it 11-16 degrees)
   safe_gains: {p: 100, i: 0, d: 0}   # every servo holds where it is with an eighth of the init file's
                                      # stiffness: compliant on the ground, still holding, torque on
+  settle_time: 0.1           # s after a reset during which the IMU is not judged (its readings, one
+                             # cycle late over the bus, are still the fallen pose's)

@@ -36,6 +36,8 @@ class FallGuardModule(MotionModule):
         p = load_module_config(config, overrides)['fall_guard']
         self.tilt_limit = math.radians(float(p['tilt_deg']))
         self.safe_gains = dict(p['safe_gains'])
+        self.settle_time = float(p['settle_time'])
+        self.judge_from = 0.0         # s of manager time: the IMU is not judged before
         self.navigator = navigator
         self.fallen = None            # what was measured when the fall was detected (text), or None
         self.fallen_at = None         # s of manager time
@@ -59,13 +61,14 @@ class FallGuardModule(MotionModule):
         if self.fallen is not None:
             self.publish_status(STATUS_INFO, 'fall guard: cleared; the robot can be driven again')
         self.fallen = self.fallen_at = None
+        self.judge_from = self.t + self.settle_time
         for name, position in (hold or {}).items():
             if name in self.result:
                 self.result[name].goal_position = position
 
     def process(self, dxls, sensors):
         self.t += self.control_cycle
-        if self.fallen is not None:
+        if self.fallen is not None or self.t < self.judge_from:
             return
         tilt = imu_tilt(sensors)
         if tilt is None or tilt <= self.tilt_limit:

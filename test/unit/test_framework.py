@@ -438,8 +438,11 @@ def test_a_fall_takes_every_joint_at_once_at_low_gains_and_a_clear_gives_them_up
     cycle(hw, ctl, 5)
     assert set(ctl.owner.values()) == {'fall_guard'}
     guard.clear()                                      # ...until the robot is back on its feet
+    ctl.process(_tilted(90.0))                         # the reset's cycle still reads the fallen IMU:
+    hw.bus.cycle(CYCLE)                                # not judged for guard.settle_time
     cycle(hw, ctl, 2)
-    assert set(ctl.owner.values()) == {'walker'}
-    ctl.process(_tilted(35.0))                         # and it is guarded again
+    assert guard.fallen is None and set(ctl.owner.values()) == {'walker'}
+    cycle(hw, ctl, int(guard.settle_time / CYCLE))
+    ctl.process(_tilted(35.0))                         # and then it is guarded again
     hw.bus.cycle(CYCLE)
     assert set(ctl.owner.values()) == {'fall_guard'}
