@@ -334,7 +334,9 @@ class ManagerNode:
 
     def restart_episode(self):
         """After a simulation reset (in the loop): the goal under way ends, the odometry and the
-        judge start again, and the base module brings the robot to its init pose, as at start-up."""
+        judge start again, and the base module brings the robot to its init pose, as at start-up
+        (after ``ini_pose_delay``: the joints read in the reset's cycle are still the old pose's,
+        and the base module moves from what it reads)."""
         navigation = self.ros_cfg['navigation']
         navigator = self.controller.modules.get(navigation.get('navigator', 'navigator'))
         if navigator is not None and navigator.is_running():
@@ -345,7 +347,7 @@ class ManagerNode:
         self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
         self.walk_plans = {}
         self._published_landings = 0
-        self._base_pose('ini_pose')
+        self._ini_pose_at = self.manager.now + float(self.manager_cfg.get('ini_pose_delay', 0.5))
 
     def walk_results(self):
         """The judge's summary against the plans of every walk of the run (footsteps in odom,
