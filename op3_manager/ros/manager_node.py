@@ -93,6 +93,7 @@ class ManagerNode:
         self.results_dir = private('results_dir', '')
         eval_cfg = load_section('evaluation.yaml', 'evaluation', '~evaluation')
         self.eval_cfg = eval_cfg
+        self._judge_again_at = None   # after a simulation reset: when the judge starts again (s)
         self.judge = BalanceJudge(self.model.sole_size, eval_cfg)
         self.truth_pub = {
             'torso': self._publisher('/op3/ground_truth/torso_pose', PoseStamped),
@@ -253,7 +254,10 @@ class ManagerNode:
                 self.pub['status'].publish(conv.status_msg(stamp, level, module, text))
                 LOG.get(level, rospy.loginfo)('[%s] %s' % (module, text))
         truth = self.hardware.world.ground_truth()
-        if truth is not None:
+        if self._judge_again_at is not None and manager.now >= self._judge_again_at:
+            self._judge_again_at = None
+            self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
+        if truth is not None and self._judge_again_at is None:
             self.judge.record(manager.now, truth, self.activity())
         if manager.cycle_index % self.truth_every == 0:
             self._publish_odometry(stamp, np.array(present), truth)
@@ -344,10 +348,10 @@ class ManagerNode:
         walker = self.controller.modules.get(navigation.get('walker', 'walking_module'))
         if walker is not None:
             walker.reset_odometry()
-        self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
         self.walk_plans = {}
         self._published_landings = 0
         self._ini_pose_at = self.manager.now + float(self.manager_cfg.get('ini_pose_delay', 0.5))
+        self._judge_again_at = self._ini_pose_at   # the ground truth until then is the old pose's
 
     def walk_results(self):
         """The judge's summary against the plans of every walk of the run (footsteps in odom,
