@@ -3,7 +3,8 @@
 
 A 6 N.s lateral push (60 N for 0.1 s at the torso's centre of mass) in the middle of a WalkTo
 walk: the fall is detected by the robot's own IMU (STATUS_ERROR 'fall detected') within 0.2 s of
-the true torso tilt (the ground truth) passing the fall guard's threshold, the goal ends aborted
+the true torso tilt (the ground truth, published every cycle for this test) passing the fall
+guard's threshold, the goal ends aborted
 with the reason, every joint goes to the fall guard (the safe state: holding at low gains), a
 new goal is refused while the robot lies fallen, and the manager keeps cycling. Then
 /op3/sim/reset puts the robot back at its start and a following goal succeeds on the physics.
