@@ -67,6 +67,10 @@ class NavigatorModule(MotionModule):
         if isinstance(command, Abort):
             if self.state not in ACTIVE:
                 raise ValueError('no goal to abort')
+            walker = self._walker()
+            if self.state == 'walking' and walker is not None:   # the steps of the walk cut short count
+                self.steps_before += walker.progress()[0]
+                self.final = walker.stance()
             self._finish('aborted', command.reason)
             return 'navigation: goal %d aborted' % self.goal_id
         if command == 'cancel':

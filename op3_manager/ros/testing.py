@@ -53,6 +53,17 @@ class Collector:
         return self.count() >= n
 
 
+def walk_under_way(client, goal, steps, timeout=200.0):
+    """Send a WalkTo goal through an actionlib client and wait (wall-clock seconds) until its
+    feedback counts ``steps`` steps done; returns the feedback messages, or None if it did not get there."""
+    feedback = []
+    client.send_goal(goal, feedback_cb=feedback.append)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= steps):
+        time.sleep(0.01)
+    return feedback if feedback and feedback[-1].steps_done >= steps else None
+
+
 class StatusWatcher(Collector):
     """/robotis/status: wait for a report of a level whose text contains a phrase."""
 

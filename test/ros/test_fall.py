@@ -23,7 +23,7 @@ from std_srvs.srv import Empty
 
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, walk_under_way
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 from op3_manager.tools.push import link_com
 from op3_manager.tools.walk_to import goal_message
@@ -54,12 +54,8 @@ class Fall(unittest.TestCase):
         assert cls.torso.wait_count(10, 60.0)
 
     def test_a_a_push_far_beyond_is_a_detected_fall_and_a_safe_stop(self):
-        feedback = []
-        self.client.send_goal(goal_message(0.5, 0.0, 0.0, relative=True, sit=False), feedback_cb=feedback.append)
-        deadline = time.monotonic() + 200.0
-        while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= 3):
-            time.sleep(0.01)
-        self.assertTrue(feedback and feedback[-1].steps_done >= 3, 'the walk did not get going')
+        walking = walk_under_way(self.client, goal_message(0.5, 0.0, 0.0, relative=True, sit=False), 3)
+        self.assertIsNotNone(walking, 'the walk did not get going')
         first_status, first_pose = self.status.count(), self.torso.count()
         answer = self.push(ApplyBodyWrenchRequest(body_name='body_link', reference_frame='world',
                                                   reference_point=Point(*link_com('body_link')),
@@ -69,6 +65,7 @@ class Fall(unittest.TestCase):
         self.assertTrue(self.client.wait_for_result(rospy.Duration(TIMEOUT)))
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)
         self.assertIn('the robot fell', self.client.get_result().reason)
+        self.assertGreaterEqual(self.client.get_result().steps, 3)   # the steps before the fall count
         detected = self.status.wait_for_text(StatusMsg.STATUS_ERROR, 'fall detected', 10.0, first_status)
         self.assertIsNotNone(detected, 'no fall reported')
         crossed = next((m for m in self.torso.since(first_pose) if tilt_deg(m) > TILT_LIMIT_DEG), None)

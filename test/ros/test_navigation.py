@@ -32,7 +32,7 @@ from std_msgs.msg import String
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToActionGoal, WalkToActionResult
 from op3_manager.robot.kinematics import matrix_from_quaternion, wrap_angle, yaw_of
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, walk_under_way
 from op3_manager.tools.walk_to import goal_message
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
@@ -171,12 +171,8 @@ class NavigationRefusalsAndCancel(NavigationBase):
         self.assertLess(v['max_torso_tilt_deg'], JUDGE['max_tilt_deg'])
 
     def test_b_cancel_stops_within_one_step_feet_together(self):
-        feedback = []
-        self.client.send_goal(goal_msg(1.0, 0.0, 0.0), feedback_cb=feedback.append)
-        deadline = time.monotonic() + 200.0
-        while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= 4):
-            time.sleep(0.01)
-        self.assertTrue(feedback and feedback[-1].steps_done >= 4, 'the walk did not get going')
+        feedback = walk_under_way(self.client, goal_msg(1.0, 0.0, 0.0), 4)
+        self.assertIsNotNone(feedback, 'the walk did not get going')
         done_at_cancel = feedback[-1].steps_done
         self.client.cancel_goal()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(120.0)))
@@ -323,12 +319,8 @@ class NavigationSequence(NavigationBase):
             self.assertLess(math.hypot(rel[0] - 0.08, rel[1]), TARGETS['position_tolerance'], 'walk %d' % (k + 1))
 
     def test_b_a_new_goal_preempts_the_one_under_way(self):
-        feedback = []
-        self.client.send_goal(goal_msg(1.0, 0.0, 0.0), feedback_cb=feedback.append)
-        deadline = time.monotonic() + 200.0
-        while time.monotonic() < deadline and not (feedback and feedback[-1].steps_done >= 3):
-            time.sleep(0.01)
-        self.assertTrue(feedback and feedback[-1].steps_done >= 3, 'the first walk did not get going')
+        first = walk_under_way(self.client, goal_msg(1.0, 0.0, 0.0), 3)
+        self.assertIsNotNone(first, 'the first walk did not get going')
         second = actionlib.SimpleActionClient('/op3/walk_to', WalkToAction)
         self.assertTrue(second.wait_for_server(rospy.Duration(60.0)))
         start, _ = stance(self.soles.last())
