@@ -10,7 +10,7 @@ window, meets the bound; where it does not (a virtual CPU that stalls) the p99 i
 skipped with both figures, never as passed.
 
 ~expect: 'pass' (the default manager must meet every bound) or 'miss' (a manager with a module
-that sleeps 6 ms every tenth cycle: the verdict must fail; a judge that passes it is broken).
+that sleeps 9 ms every tenth cycle: the verdict must fail; a judge that passes it is broken).
 ~window: seconds of stamps.
 """
 import multiprocessing
