@@ -4,7 +4,7 @@ from dataclasses import dataclass
 from op3_manager import config as cfg
 from op3_manager.hardware.bus import DynamixelBus
 from op3_manager.hardware.joint_backend import RigidJointBackend
-from op3_manager.hardware.robot import SimulatedServos, load_device
+from op3_manager.hardware.simulated_servos import SimulatedServos, load_device
 
 
 def load_hardware_config(override=None):

@@ -20,7 +20,7 @@ import time
 
 from op3_manager.hardware.bus import BulkRead, BusStats
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
-from op3_manager.hardware.robot import load_device
+from op3_manager.hardware.simulated_servos import load_device
 from op3_manager.hardware.units import Units
 
 

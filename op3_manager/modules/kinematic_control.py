@@ -19,6 +19,7 @@ radians, seconds.
 import numpy as np
 
 from op3_manager.robot.dls import dls_step
+from op3_manager.robot.geometry import yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
 
 
@@ -26,18 +27,6 @@ def _task_error(task, com_target, torso_target, other_target):
     return np.concatenate([com_target - task.com, rotation_error(torso_target, task.torso_rotation),
                            other_target[:3, 3] - task.swing_pose[:3, 3],
                            rotation_error(other_target[:3, :3], task.swing_pose[:3, :3])])
-
-
-def yaw_matrix(yaw):
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def pose_matrix(xyz, yaw):
-    m = np.eye(4)
-    m[:3, :3] = yaw_matrix(yaw)
-    m[:3, 3] = xyz
-    return m
 
 
 class KinematicController:

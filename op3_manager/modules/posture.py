@@ -38,7 +38,7 @@ class CoMHeightMotion(MotionModule):
         super().initialize(control_cycle_ms, robot)
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
-        self.controller = KinematicController(robot, self.kc_params, self.kin)
+        self.ik = KinematicController(robot, self.kc_params, self.kin)
         self.leg_joints = robot.leg_joints
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], self.leg_joints)
@@ -75,7 +75,7 @@ class CoMHeightMotion(MotionModule):
                 state.goal_position = dxls[name].goal_position
             task = self.kin.support_task(q, 'left')
             com_goal, torso_goal = self.targets(q)
-            self.controller.reset(np.array([dxls[n].goal_position for n in self.robot.joint_names]))
+            self.ik.reset(np.array([dxls[n].goal_position for n in self.robot.joint_names]))
             self._motion = {'t': 0.0, 'com0': task.com.copy(), 'com1': com_goal, 'torso0': task.torso_rotation.copy(),
                             'torso1': torso_goal, 'right': task.swing_pose.copy(), 'final': None}
             self.publish_status(STATUS_INFO, '%s started: CoM height %.3f -> %.3f m'
@@ -93,7 +93,7 @@ class CoMHeightMotion(MotionModule):
             com = m['com0'] + s * (m['com1'] - m['com0'])
             vel = ds * (m['com1'] - m['com0'])
             torso = _slerp_rotation(m['torso0'], m['torso1'], s)
-            legs = self.controller.step(q, self.control_cycle, 'left', np.eye(4), com, vel, 0.0, m['right'],
+            legs = self.ik.step(q, self.control_cycle, 'left', np.eye(4), com, vel, 0.0, m['right'],
                                         np.zeros(4), torso_rotation=torso, support_weight=0.5)
             for name, value in zip(self.leg_joints, legs):
                 self.result[name].goal_position = float(value)

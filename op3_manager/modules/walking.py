@@ -26,10 +26,11 @@ from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelStat
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import (Footstep, blend_angle, discounted_tails, gait_plan, sampled_zmp_boxes,
                                            sampled_zmp_reference, straight_plan)
-from op3_manager.modules.kinematic_control import KinematicController, pose_matrix, yaw_matrix
+from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.swing import swing_pose
+from op3_manager.robot.geometry import pose_matrix, yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew, wrap_angle, yaw_of
 
 
@@ -63,7 +64,7 @@ class WalkingModule(MotionModule):
         super().initialize(control_cycle_ms, robot)
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
-        self.controller = KinematicController(robot, self.kc_params, self.kin)
+        self.ik = KinematicController(robot, self.kc_params, self.kin)
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
         p = self.p
@@ -240,7 +241,7 @@ class WalkingModule(MotionModule):
         # 'measured', each landing as the measured leg chain reports it
         self.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
         self.estimate = {side: pose.copy() for side, pose in self.feet.items()}
-        self.controller.reset(q_goal)
+        self.ik.reset(q_goal)
         com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
         self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
         self.last_zmp = np.array([com[0], com[1]])
@@ -337,7 +338,7 @@ class WalkingModule(MotionModule):
         torso_yaw = blend_angle(yaw_of(self.feet[root.side]), yaw_of(other_pose), 0.5)
         # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
         com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
-        legs = self.controller.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
+        legs = self.ik.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
                                     other_pose, other_vel, support_weight=weight, com_acc=com_acc, zmp=zmp)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
@@ -432,7 +433,7 @@ class WalkingModule(MotionModule):
 
     def _commanded_q(self, q):
         out = q.copy()
-        out[self.controller.leg_index] = self.controller.q_cmd
+        out[self.ik.leg_index] = self.ik.q_cmd
         return out
 
     def _swing_arms(self):
