@@ -156,12 +156,21 @@ class ActionChannel:
         try:
             goal = self.interface.goal_in_odom(pose, sit)
         except ValueError as exc:
+            # rejected from the loop, a cycle later, never inside actionlib's goal callback: a
+            # SimpleActionClient notes its goal handle only after send_goal returns, and drops a
+            # transition that arrives before that ("a goal handle that we're not tracking"), so an
+            # answer that fast left its wait_for_result hanging (seen once in about thirteen runs)
             reason = '%s: %s' % (self.kind.name, exc)
-            self.interface.refuse(reason)
-            handle.set_rejected(self.kind.result(None, reason), reason)
+            self.interface.node.manager.submit(lambda: self._reject(handle, reason))
             return
         handle.set_accepted('accepted')
         self.interface.submit(GoalRequest(self, handle, goal))
+
+    def _reject(self, handle, reason):
+        """In the loop: the refusal on /robotis/status and in the log, and the goal rejected."""
+        self.interface.node.controller.refuse(reason)
+        handle.set_rejected(self.kind.result(None, reason), reason)
+        return True, reason
 
     def _on_cancel(self, handle):
         self.interface.cancel(handle)
