@@ -143,18 +143,22 @@ class PyBulletWorld(JointBackend):
         pybullet.stepSimulation(physicsClientId=self.client)
         self.time += self.dt
 
-    def _apply(self, wrench):
-        """One physics step of a BodyWrench: force at its point and torque, in world axes."""
-        c = self.client
+    def wrench_in_world(self, wrench):
+        """A BodyWrench now, in world terms: (point m, force N, torque N.m), each a 3-array."""
         link = self.link_pose(wrench.link)
         axes = np.eye(3) if wrench.reference_frame == 'world' else self.link_pose(wrench.reference_frame)[:3, :3]
         point = link[:3, :3] @ np.asarray(wrench.point, dtype=float) + link[:3, 3]
+        return point, axes @ np.asarray(wrench.force, dtype=float), axes @ np.asarray(wrench.torque, dtype=float)
+
+    def _apply(self, wrench):
+        """One physics step of a BodyWrench: force at its point and torque, in world axes."""
+        c = self.client
+        point, force, torque = self.wrench_in_world(wrench)
         index = self.link_index[wrench.link]
-        pybullet.applyExternalForce(self.body, index, (axes @ np.asarray(wrench.force, dtype=float)).tolist(),
-                                    point.tolist(), pybullet.WORLD_FRAME, physicsClientId=c)
+        pybullet.applyExternalForce(self.body, index, force.tolist(), point.tolist(), pybullet.WORLD_FRAME,
+                                    physicsClientId=c)
         if any(wrench.torque):
-            pybullet.applyExternalTorque(self.body, index, (axes @ np.asarray(wrench.torque, dtype=float)).tolist(),
-                                         pybullet.WORLD_FRAME, physicsClientId=c)
+            pybullet.applyExternalTorque(self.body, index, torque.tolist(), pybullet.WORLD_FRAME, physicsClientId=c)
 
     def end_cycle(self, cycle_dt):
         """Refresh the accelerometer from the IMU link's velocity change over the cycle."""

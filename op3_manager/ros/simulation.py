@@ -99,10 +99,6 @@ class SimulationInterface:
         msg.duration = rospy.Duration.from_sec(wrench.duration)
         msg.impulse = wrench.impulse()
         self.pushes.publish(msg)
-        world = self.node.hardware.world
-        link = world.link_pose(wrench.link)
-        axes = np.eye(3) if wrench.reference_frame == 'world' else world.link_pose(wrench.reference_frame)[:3, :3]
-        point = link[:3, :3] @ np.asarray(wrench.point) + link[:3, 3]
-        arrow = push_arrow(self.world_frame, msg.header.stamp, point, axes @ np.asarray(wrench.force),
-                           wrench.duration + 0.5)
+        point, force, _ = self.node.hardware.world.wrench_in_world(wrench)
+        arrow = push_arrow(self.world_frame, msg.header.stamp, point, force, wrench.duration + 0.5)
         self.markers.publish(MarkerArray(markers=[arrow]))
