@@ -17,6 +17,7 @@ add_message_files(FILES
   SyncWriteItem.msg
   WriteControlTable.msg
   Push.msg
+  WalkingParam.msg
 )
 
 add_service_files(FILES
@@ -25,6 +26,7 @@ add_service_files(FILES
   SetModule.srv
   LoadOffset.srv
   ApplyBodyWrench.srv
+  GetWalkingParam.srv
 )
 
 add_action_files(FILES

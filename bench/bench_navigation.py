@@ -1,7 +1,9 @@
-"""Benchmark: goal-directed walking. The footstep planner's time for the four goals of the
-navigation tests (from the feet side by side at the origin), and the walking module's MPC
-(both axes, rotated support boxes) and whole cycle while it turns 90 degrees in place on the
-physics (in-process hardware, no ROS)."""
+"""Benchmark: goal-directed walking and walking by velocity. The footstep planner's time for the
+four goals of the navigation tests (from the feet side by side at the origin); the walking
+module's MPC (both axes, rotated support boxes) and whole cycle while it turns 90 degrees in place
+on the physics; the top speeds walked by velocity (the fastest forward, sideways and turning
+commands, saturated to the step limits, for 10 s each): the true torso's displacement over the
+time the command lasted, from its first step (in-process hardware, no ROS)."""
 import math
 import time
 
@@ -14,6 +16,7 @@ from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.modules.planner import StepLimits, plan_to_goal
+from op3_manager.modules.velocity_walk import VelocityCommand
 from op3_manager.robot.kinematics import yaw_of
 from op3_manager.robot.model import RobotModel
 
@@ -73,8 +76,57 @@ def turning(goal_deg=90.0):
             'fell': bool(truth['non_sole_contacts'])}
 
 
+def _planar(pose):
+    return np.array([pose[0, 3], pose[1, 3], yaw_of(pose)])
+
+
+def top_speed(vx, vy, wz, seconds=10.0):
+    """Walk by velocity at (vx, vy, wz) (saturated by the walking module) from standing for
+    ``seconds`` of robot time after the first step; the true torso's mean velocity in the
+    start's axes (m/s, m/s, rad/s), unwrapping the yaw cycle by cycle."""
+    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
+    hardware = build_hardware(model, load_hardware_config())
+    manager = Manager(model, hardware, cfg.load_yaml('manager.yaml')['manager'])
+    c = manager.controller
+    walker = c.modules['walking_module']
+
+    def step():
+        manager.step()
+        q = np.array([c.dxls[n].present_position for n in model.joint_names])
+        if manager.imu is not None:
+            walker.odometry(q, manager.imu['orientation'])
+        return hardware.world.ground_truth()
+    while manager.now < 5.0:
+        truth = step()
+    command = VelocityCommand(vx, vy, wz, 'bench')
+    start = first_step = None
+    turned, last_yaw, fell = 0.0, None, False
+    while manager.now < 60.0:
+        if first_step is None or manager.now < first_step + seconds:
+            manager.submit(lambda: c.send_command('navigator', command))
+        truth = step()
+        fell = fell or bool(truth['non_sole_contacts'])
+        pose = _planar(truth['torso_pose'])
+        if first_step is None and walker.plan is not None and walker.progress()[0] >= 1:
+            first_step, start, last_yaw = manager.now, pose, pose[2]
+        if first_step is not None:
+            turned += math.remainder(pose[2] - last_yaw, 2 * math.pi)
+            last_yaw = pose[2]
+            if manager.now >= first_step + seconds:
+                break
+    hardware.close()
+    c0, s0 = math.cos(start[2]), math.sin(start[2])
+    d = pose[:2] - start[:2]
+    return {'command': [vx, vy, wz], 'saturated_to': list(walker.velocity_params.max_velocity()),
+            'forward_m_s': (c0 * d[0] + s0 * d[1]) / seconds, 'left_m_s': (-s0 * d[0] + c0 * d[1]) / seconds,
+            'turn_rad_s': turned / seconds, 'seconds': seconds, 'fell': fell}
+
+
 def main():
-    result = {'planning': planning(), 'turning_in_place': turning(), 'target_mpc_p50_us': 200.0}
+    result = {'planning': planning(), 'turning_in_place': turning(), 'target_mpc_p50_us': 200.0,
+              'velocity_top_speeds': {'forward': top_speed(1.0, 0.0, 0.0), 'sideways_left': top_speed(0.0, 1.0, 0.0),
+                                      'turn_left': top_speed(0.0, 0.0, 2.0)},
+              'target_forward_m_s': 0.15, 'target_turn_rad_s': 0.5}
     result['meets_target'] = result['turning_in_place']['mpc_both_axes']['p50_us'] < 200.0
     write_result('navigation', result)
 

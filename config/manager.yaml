@@ -70,7 +70,10 @@ ros:
     write_control_table: /robotis/write_control_table
     enable_offset: /robotis/enable_offset
     ini_pose: /robotis/base/ini_pose
-    walking_command: /robotis/walking/command
+    walking_command: /robotis/walking/command       # ROBOTIS' walking interface (ros/walking_interface.py)
+    walking_set_params: /robotis/walking/set_params
+    walking_get_params: /robotis/walking/get_params
+    cmd_vel: /cmd_vel                                # geometry_msgs/Twist in base_footprint
     posture_command: /robotis/posture/command
     present_joint_states: /robotis/present_joint_states
     goal_joint_states: /robotis/goal_joint_states

@@ -72,6 +72,27 @@ planner:
   no_go_margin: 0.005        # m: a move smaller than this is not stepped
   step_shape: ellipsoid      # a step combining forward, sideways and turning stays inside the ellipsoid
                              # of the three limits ('box': each to its own limit at once)
+velocity_walking:
+  # walking by velocity (/cmd_vel, ROBOTIS' /robotis/walking/*): footsteps generated online
+  # (modules/velocity_walk.py). Quicker steps than the goal walks' (measured: 1 m at these
+  # timings and strides, ZMP inside 99.9 %, tilt 4-5 deg; README, "Walking by velocity")
+  t_ss: 0.30                 # s single support
+  t_ds: 0.12                 # s double support (a step of 0.42 s)
+  t_initial_ds: 0.48         # s before the first step
+  t_final_ds: 0.64           # s after the closing step
+  timeout: 0.5               # s: no command for this long (robot time) stops a /cmd_vel walk
+  heading_hold: {p: 1.0, i: 0.5}   # 1/s, 1/s^2: while no turn is commanded the heading is held against
+                             # the IMU's yaw. The stance sole slips in yaw: 20 s at 0.15 m/s turned the
+                             # torso 69 deg without it, -7..+7 deg with it (p alone: a steady -5 deg)
+  stride_feedback:           # the steps land short of their plan (0.156 m/s walked for 0.179 planned):
+    min_step: 0.02           # m: steps shorter than this do not count
+    max_gain: 1.3            # the forward velocity is scaled by planned / measured (odometry's landings)
+    filter: 0.5              # share of a step's ratio taken in
+  limits:                    # per step, relative to the support foot (the rest: the planner's)
+    forward: 0.075           # m: 0.179 m/s at 0.42 s a step
+    backward: 0.04           # m: 0.095 m/s
+    sideways: 0.045          # m beyond the spacing, for the leading foot: 0.054 m/s
+    turn: 0.29               # rad for the leading foot, half that for the other: 0.52 rad/s
 navigation:
   # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
   position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)

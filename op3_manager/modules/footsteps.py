@@ -6,10 +6,12 @@ single-support phase of T_ss, then a double-support phase of T_ds shifts the wei
 Before the first step an initial double support moves the ZMP from between the feet onto the
 first support foot; after the last, a final one brings it back between the feet.
 """
+import bisect
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.signal import lfilter
 
 from op3_manager.robot.kinematics import wrap_angle
 
@@ -46,6 +48,7 @@ class Phase:
     swing_to: Footstep = None
     next_support: Footstep = None
     step_index: int = -1       # the step this phase belongs to (-1: initial / final double support)
+    index: int = 0             # the phase's place in its plan's timeline
 
     @property
     def end(self):
@@ -67,33 +70,81 @@ class GaitPlan:
     def __post_init__(self):
         self.phases = self._timeline()
 
-    def _timeline(self):
-        feet = {'left': self.left, 'right': self.right}
-        phases, t = [], 0.0
-        support_side = self.first_support
-        middle = _middle(self.left, self.right)
-        phases.append(Phase('ds', t, self.t_initial_ds, middle, next_support=feet[support_side]))
-        t += self.t_initial_ds
-        for i, target in enumerate(self.steps):
+    def replanned(self, keep, steps):
+        """This plan with its first ``keep`` steps and then ``steps`` (Footsteps): the walk goes on
+        unchanged up to the end of step ``keep - 1``'s single support (those phases are this
+        plan's own, shared), the rest of the timeline follows the new steps. Costs the new steps
+        only, however long the walk has been."""
+        keep = int(keep)
+        if keep <= 0:
+            return GaitPlan(self.left, self.right, list(steps), self.first_support, self.t_ss, self.t_ds,
+                            self.t_initial_ds, self.t_final_ds)
+        plan = GaitPlan.__new__(GaitPlan)
+        plan.left, plan.right, plan.first_support = self.left, self.right, self.first_support
+        plan.t_ss, plan.t_ds = self.t_ss, self.t_ds
+        plan.t_initial_ds, plan.t_final_ds = self.t_initial_ds, self.t_final_ds
+        plan.steps = list(self.steps[:keep]) + list(steps)
+        plan.phases = plan._timeline(self, keep)
+        return plan
+
+    def _timeline(self, earlier=None, keep=0):
+        """The phases of the steps; with ``earlier`` (a plan with the same first ``keep`` steps),
+        its phases up to the end of step ``keep - 1``'s single support are taken as they are."""
+        if earlier is None:
+            feet = {'left': self.left, 'right': self.right}
+            phases, t = [], 0.0
+            support_side = self.first_support
+            middle = _middle(self.left, self.right)
+            phases.append(Phase('ds', t, self.t_initial_ds, middle, next_support=feet[support_side]))
+            t += self.t_initial_ds
+            first = 0
+        else:
+            ss = earlier._single_support(keep - 1)
+            phases = earlier.phases[:ss.index + 1]
+            feet = {ss.support.side: ss.support, ss.swing_to.side: ss.swing_to}
+            support_side = ss.swing_to.side
+            if keep < len(self.steps):   # the double support after step keep - 1: the earlier plan's own if it has one
+                after = earlier.phases[ss.index + 1]
+                phases.append(after if after.step_index == keep - 1 else
+                              Phase('ds', ss.end, self.t_ds, ss.support, next_support=ss.swing_to,
+                                    step_index=keep - 1, index=len(phases)))
+            t = phases[-1].end
+            first = keep
+        self._ss_index = list(earlier._ss_index[:first]) if earlier is not None else []
+        for i in range(first, len(self.steps)):
+            target = self.steps[i]
             support = feet[support_side]
             swing_side = 'right' if support_side == 'left' else 'left'
             if target.side != swing_side:
                 raise ValueError('step %d moves the %s foot, but the %s foot is the swing foot'
                                  % (i, target.side, swing_side))
+            self._ss_index.append(len(phases))
             phases.append(Phase('ss', t, self.t_ss, support, swing_from=feet[swing_side], swing_to=target,
-                                step_index=i))
+                                step_index=i, index=len(phases)))
             t += self.t_ss
             feet[swing_side] = target
             last = i == len(self.steps) - 1
             if not last:
-                phases.append(Phase('ds', t, self.t_ds, support, next_support=target, step_index=i))
+                phases.append(Phase('ds', t, self.t_ds, support, next_support=target, step_index=i, index=len(phases)))
                 t += self.t_ds
             support_side = swing_side
         final_middle = _middle(feet['left'], feet['right'])
         phases.append(Phase('ds', t, self.t_final_ds, feet[support_side if self.steps else self.first_support],
-                            next_support=final_middle, step_index=-1))
+                            next_support=final_middle, step_index=-1, index=len(phases)))
         self.final_left, self.final_right = feet['left'], feet['right']
+        self._ends = [phase.end for phase in phases]
         return phases
+
+    def feet_after(self, count):
+        """The feet (side -> Footstep) once the first ``count`` steps have landed."""
+        if count <= 0:
+            return {'left': self.left, 'right': self.right}
+        ss = self._single_support(count - 1)
+        return {ss.support.side: ss.support, ss.swing_to.side: ss.swing_to}
+
+    def _single_support(self, step_index):
+        """The single-support phase of step ``step_index``."""
+        return self.phases[self._ss_index[step_index]]
 
     @property
     def duration(self):
@@ -101,10 +152,8 @@ class GaitPlan:
 
     def phase_at(self, t):
         """The phase active at time t (s since the start of the walk); the last after the end."""
-        for phase in self.phases:
-            if t < phase.end:
-                return phase
-        return self.phases[-1]
+        i = bisect.bisect_right(self._ends, t)
+        return self.phases[min(i, len(self.phases) - 1)]
 
     def _zmp_box_between(self, t):
         """(from, to, s): the ZMP box at time t lies a share s of the way from Footstep
@@ -129,10 +178,39 @@ class GaitPlan:
         return blend_angle(a.yaw, b.yaw, s)
 
 
-def sampled_zmp_reference(plan, delta, extra_samples):
-    """The ZMP box centres at t = k delta for k = 0 .. duration / delta + extra_samples, (K, 2)."""
+def _sample_times(plan, delta, extra_samples, start):
     count = int(math.ceil(plan.duration / delta)) + int(extra_samples) + 1
-    return np.array([plan.zmp_reference(k * delta) for k in range(count)])
+    return np.arange(int(start), count) * delta
+
+
+def _boxes_between(plan, times):
+    """For sample times (s), the (from, to, s) of ``GaitPlan._zmp_box_between`` as arrays:
+    from and to (K, 3) of x, y, yaw, and the share s (K,)."""
+    first = plan.phase_at(max(float(times[0]), 0.0)).index if len(times) else 0
+    phases = plan.phases[first:]     # only the phases the samples reach (a long walk's past is skipped)
+    index = np.minimum(np.searchsorted(plan._ends[first:], np.maximum(times, 0.0), side='right'), len(phases) - 1)
+    support = np.array([(p.support.x, p.support.y, p.support.yaw) for p in phases])
+    other = np.array([(p.next_support.x, p.next_support.y, p.next_support.yaw) if p.kind == 'ds'
+                      else (p.support.x, p.support.y, p.support.yaw) for p in phases])
+    start = np.array([p.start for p in phases])
+    duration = np.array([p.duration for p in phases])
+    double = np.array([p.kind == 'ds' for p in phases])
+    a, b = support[index], other[index]
+    share = np.where(double[index], (times - start[index]) / duration[index], 0.0)
+    after = times >= plan.duration
+    if after.any():
+        end = phases[-1].next_support
+        a[after] = b[after] = (end.x, end.y, end.yaw)
+        share[after] = 0.0
+    return a, b, share
+
+
+def sampled_zmp_reference(plan, delta, extra_samples, start=0):
+    """The ZMP box centres at t = k delta for k = start .. duration / delta + extra_samples, (K, 2)
+    (``GaitPlan.zmp_reference`` at each sample, computed for all of them at once)."""
+    a, b, share = _boxes_between(plan, _sample_times(plan, delta, extra_samples, start))
+    share = share[:, None]
+    return (1.0 - share) * a[:, :2] + share * b[:, :2]
 
 
 def inscribed_box(half_sizes, yaw):
@@ -147,24 +225,29 @@ def inscribed_box(half_sizes, yaw):
     return np.array([scale * a, scale * b])
 
 
-def sampled_zmp_boxes(plan, delta, extra_samples, half_sizes):
+def sampled_zmp_boxes(plan, delta, extra_samples, half_sizes, start=0):
     """The ZMP box half sizes (K, 2) on the same grid as ``sampled_zmp_reference``: each
     sample's box turned with the support foot (blended in double support), made axis-aligned
     by ``inscribed_box``."""
-    count = int(math.ceil(plan.duration / delta)) + int(extra_samples) + 1
-    return np.array([inscribed_box(half_sizes, plan.zmp_reference_yaw(k * delta)) for k in range(count)])
+    a, b, share = _boxes_between(plan, _sample_times(plan, delta, extra_samples, start))
+    yaw = a[:, 2] + share * ((b[:, 2] - a[:, 2] + math.pi) % (2.0 * math.pi) - math.pi)
+    half_a, half_b = float(half_sizes[0]), float(half_sizes[1])
+    c, s = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
+    scale = np.minimum(1.0, np.minimum(half_a / (half_a * c + half_b * s), half_b / (half_a * s + half_b * c)))
+    return np.stack([scale * half_a, scale * half_b], axis=1)
 
 
 def discounted_tails(samples, decay):
     """tail[k] = sum_i (1 - decay) decay^i samples[k + i], the last sample held forever
     (the anticipative tail of IS-MPC), for every k, by the backward recursion
-    tail[k] = (1 - decay) samples[k] + decay tail[k + 1]."""
+    tail[k] = (1 - decay) samples[k] + decay tail[k + 1] (run as a first-order filter)."""
     samples = np.asarray(samples, dtype=float)
-    tails = np.empty_like(samples)
-    tails[-1] = samples[-1]
-    for k in range(len(samples) - 2, -1, -1):
-        tails[k] = (1.0 - decay) * samples[k] + decay * tails[k + 1]
-    return tails
+    backward = samples[::-1]
+    tails = np.empty_like(backward)
+    tails[0] = backward[0]
+    if len(backward) > 1:
+        tails[1:], _ = lfilter([1.0 - decay], [1.0, -decay], backward[1:], axis=0, zi=(decay * backward[0])[None, ...])
+    return tails[::-1]
 
 
 def _middle(a, b):

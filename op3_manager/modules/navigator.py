@@ -8,6 +8,12 @@ x forward, y to the left of the feet's midpoint). The walk ends when the walking
 odometry puts the feet within the tolerances of the goal; if it does not, up to
 ``max_corrections`` short correcting walks follow. ``cancel`` stops after the step under way,
 feet together. Progress and the outcome are in ``status()`` (read by the action server).
+
+A ``VelocityCommand`` (velocity_walk.py, from /cmd_vel or ROBOTIS' walking interface) goes to
+the walking module, after standing up if the robot sits. Goals and velocity commands do not
+fight: the later one wins. A velocity command (not zero) ends a goal under way as preempted,
+its walk going on by velocity; a goal stops a walk by velocity (after the step under way) and
+then walks.
 Parameters: the ``navigation`` section of the walking config.
 """
 import math
@@ -16,6 +22,7 @@ from dataclasses import dataclass
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, MotionModule, is_finite_number
 from op3_manager.modules.config_params import load_module_config
 from op3_manager.modules.planner import WalkGoal
+from op3_manager.modules.velocity_walk import VelocityCommand
 from op3_manager.robot.kinematics import wrap_angle
 
 ACTIVE = ('accepted', 'standing', 'walking', 'sitting')
@@ -40,7 +47,8 @@ class NavigatorModule(MotionModule):
     def __init__(self, name, config='walking.yaml', overrides=None, stand='stand_module', walk='walking_module',
                  sit='sit_module', leg_joint='l_knee', guard='fall_guard'):
         super().__init__(name)
-        p = load_module_config(config, overrides)['navigation']
+        config_values = load_module_config(config, overrides)
+        p = config_values['navigation']
         self.position_tolerance = float(p['position_tolerance'])
         self.yaw_tolerance = math.radians(float(p['yaw_tolerance_deg']))
         self.max_corrections = int(p['max_corrections'])
@@ -57,6 +65,9 @@ class NavigatorModule(MotionModule):
         self._sit_at_end = False
         self._awaiting = None         # the module whose command's answer we wait for
         self.final = None             # (x, y, yaw) of the stance in odom when the goal ended
+        self._velocity = None         # a VelocityCommand not yet passed to the walking module
+        self._velocity_age = 0.0      # s since it came
+        self.velocity_timeout = float(config_values['velocity_walking']['timeout'])
 
     def initialize(self, control_cycle_ms, robot):
         super().initialize(control_cycle_ms, robot)
@@ -64,6 +75,8 @@ class NavigatorModule(MotionModule):
 
     # ----------------------------------------------------------------- interface
     def handle_command(self, command):
+        if isinstance(command, VelocityCommand):
+            return self._velocity_command(command)
         if isinstance(command, Abort):
             if self.state not in ACTIVE:
                 raise ValueError('no goal to abort')
@@ -94,6 +107,12 @@ class NavigatorModule(MotionModule):
         if walker is None:
             raise ValueError('no walking module %r' % self.names['walk'])
         x, y, yaw = (float(v) for v in values)
+        if self._velocity is not None or walker.velocity is not None:
+            self.publish_status(STATUS_INFO, 'navigation: a goal replaces the walk by velocity (%s)'
+                                % (self._velocity or walker.velocity).source)
+            self._velocity = None
+            if walker.velocity is not None:
+                self.send_command(self.names['walk'], 'stop')
         if command.frame == 'stance':
             sx, sy, syaw = walker.stance()
             c, s = math.cos(syaw), math.sin(syaw)
@@ -105,6 +124,53 @@ class NavigatorModule(MotionModule):
         self._cancel, self._sit_at_end, self._awaiting = False, bool(command.sit_at_end), None
         self._enable_self()
         return 'navigation: goal %d (%.3f, %.3f, %.1f deg) in odom' % (self.goal_id, x, y, math.degrees(self.goal[2]))
+
+    def _velocity_command(self, command):
+        guard = self.peer(self.guard)
+        if guard is not None and guard.fallen is not None:
+            raise ValueError('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
+        values = (command.vx, command.vy, command.wz)
+        if not all(is_finite_number(v) for v in values):
+            raise ValueError('velocity %r from %s is not finite' % (values, command.source))
+        walker = self._walker()
+        if walker is None:
+            raise ValueError('no walking module %r' % self.names['walk'])
+        if self.state in ACTIVE:
+            if command.is_zero() and command.timeout:
+                return ''                # a zero velocity does not end a goal
+            if self.state == 'walking':
+                self.steps_before += walker.progress()[0]
+                self.final = walker.stance()
+            self._finish('preempted', 'preempted by a velocity command from %s' % command.source)
+        self._velocity, self._velocity_age = command, 0.0
+        self._enable_self()
+        return ''
+
+    def _drive(self):
+        """Pass the velocity command on: at once to a walk under way, or once the robot stands."""
+        command = self._velocity
+        self._velocity_age += self.control_cycle
+        walker = self._walker()
+        if walker.is_running():
+            self._velocity = None
+            self.send_command(self.names['walk'], command)
+            return
+        if command.timeout and (command.is_zero() or self._velocity_age > self.velocity_timeout + 1e-9):
+            if not command.is_zero():
+                self.publish_status(STATUS_INFO, 'navigation: the velocity command from %s is %.2f s old: not started'
+                                    % (command.source, self._velocity_age))
+            self._velocity = None
+            return
+        if self._awaiting is not None:
+            return
+        posture = self._posture()
+        if posture == 'standing':
+            self._velocity = None
+            self._ask('walk', command)
+        elif posture == 'sitting':
+            self.publish_status(STATUS_INFO, 'navigation: the robot sits; standing up first (velocity from %s)'
+                                % command.source)
+            self._ask('stand', 'stand')
 
     def _enable_self(self):
         """The navigator runs only while enabled; it enables itself with its first goal."""
@@ -165,6 +231,8 @@ class NavigatorModule(MotionModule):
         self.send_command(self.names[key], command)
 
     def process(self, dxls, sensors):
+        if self._velocity is not None and self.state not in ACTIVE:
+            return self._drive()
         if self.state not in ACTIVE or self._awaiting is not None:
             return
         if self.state == 'accepted':

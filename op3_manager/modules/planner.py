@@ -107,7 +107,7 @@ def _greedy(left, right, goal, limits, first_swing=None):
     for _ in range(200):
         support = 'right' if swing == 'left' else 'left'
         target = _foot_at((gx, gy), gyaw, swing, limits.foot_spacing)
-        step = _limited_step(feet[support], feet[swing], target, swing, limits)
+        step = limited_step(feet[support], target, swing, limits)
         steps.append(step)
         feet[swing] = step
         if _at_goal(feet, gx, gy, gyaw, limits):
@@ -129,7 +129,7 @@ def _first_swing(left, right, gx, gy, gyaw):
     return 'left' if lateral >= 0 else 'right'
 
 
-def _limited_step(support, swing_now, target, side, limits):
+def limited_step(support, target, side, limits):
     """The swing foot's next pose: towards its goal pose, within the limits, in the support
     foot's frame (x forward, y towards the swing side)."""
     sign = 1.0 if side == 'left' else -1.0

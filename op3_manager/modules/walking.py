@@ -10,26 +10,32 @@ moving between the feet in double support), one IS-MPC QP per axis (lip_mpc.py),
 integrated over one sample with the first ZMP -> the CoM reference (position, velocity); the
 swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms swing at the
 gait frequency, opposite to the legs.
-Commands (the ROBOTIS walking interface on /robotis/walking/command): ``start`` (the
-configured straight walk from the current stance), ``stop`` (finish the current step, close the
-feet, stop); and a ``WalkGoal`` (planner.py: walk to a pose in odom), refused with the
-planner's reason when it cannot be planned.
+Commands: ``start`` (the configured straight walk from the current stance: the sequencer's
+demonstration), ``stop`` (finish the current step, close the feet, stop); a ``WalkGoal``
+(planner.py: walk to a pose in odom), refused with the planner's reason when it cannot be
+planned; a ``VelocityCommand`` (velocity_walk.py: footsteps generated online from a velocity in
+base_footprint, re-planned at every phase so that a new command shapes the next step not yet
+begun; a zero command, or none for ``velocity_walking.timeout``, stops the walk; a velocity
+command during a walk to a goal replaces the goal's remaining steps).
 Odometry (``odometry``): the torso's odom pose from the leg chain of the foot on the ground
 (at its odom pose as measured when it landed) and the IMU's orientation, its yaw taken
 relative to the IMU's yaw when odom was fixed.
 """
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
-from op3_manager.modules.footsteps import (Footstep, blend_angle, discounted_tails, gait_plan, sampled_zmp_boxes,
-                                           sampled_zmp_reference, straight_plan)
+from op3_manager.modules.footsteps import (Footstep, GaitPlan, blend_angle, discounted_tails, gait_plan,
+                                           sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
 from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.swing import swing_pose
+from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
+                                               velocity_steps)
 from op3_manager.robot.geometry import pose_matrix, yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew, wrap_angle, yaw_of
 
@@ -44,6 +50,19 @@ class WalkingModule(MotionModule):
         self.kc_params = c['kinematic_control']
         self.servo_gains = c.get('servo_gains')
         self.limits = StepLimits.from_config(c['planner'])
+        self.velocity_params = VelocityWalkParams.from_config(c['velocity_walking'], c['planner'])
+        self.velocity = None          # the VelocityCommand the walk follows (None: a planned walk)
+        self._plan_velocity = None    # the command the plan's steps not yet begun were made from
+        self._pending_velocity = None
+        self._velocity_age = 0.0      # s of robot time since the last velocity command
+        self._saturated = False       # the last velocity command was beyond the step limits
+        self._replanned_phase = None  # the index of the phase whose first cycle last re-planned
+        self.sample_base = 0          # the cycle of the first ZMP sample kept
+        self._heading_goal = None     # rad, odom: the heading a walk by velocity holds while not turning
+        self._heading_integral = 0.0  # rad s: the heading error integrated over the steps
+        self._odometry_yaw = None     # rad, odom: the torso's yaw from the last odometry call (IMU)
+        self._measured_step = None    # (side, m): the last landing's advance on its support foot, leg chain
+        self.stride_gain = 1.0        # planned over measured advance of the walk by velocity's steps
         self.plan = None
         self.finished_plan = None  # the last walk's plan once it is done
         self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
@@ -83,6 +102,7 @@ class WalkingModule(MotionModule):
                                 % (done, total))
             self.finished_plan, self.plan = self.plan, None
         self._start_requested = self._stop_requested = False
+        self.velocity = self._pending_velocity = None
 
     def reset_odometry(self, settle_calls=30):
         """The world put the robot somewhere else (a simulation reset): odom is fixed again where
@@ -102,16 +122,23 @@ class WalkingModule(MotionModule):
     def handle_command(self, command):
         if isinstance(command, WalkGoal):
             return self._walk_to(command)
+        if isinstance(command, VelocityCommand):
+            return self._velocity_command(command)
         if command == 'start':
             if self.plan is not None or self._start_requested:
                 raise ValueError('already walking')
             self._start_requested = True
-            self._pending_plan = None
+            self._pending_plan = self._pending_velocity = None
             return 'walking: start'
         if command == 'stop':
-            if self.plan is None:
+            if self.plan is None and not self._start_requested:
                 raise ValueError('not walking')
+            if self.plan is None:          # asked to start and to stop in the same cycle
+                self._start_requested = False
+                self._pending_plan = self._pending_velocity = None
+                return 'walking: the walk asked for is not started'
             self._stop_requested = True
+            self.velocity = None
             return 'walking: stop after the current step'
         raise ValueError('unknown walking command %r (start, stop)' % command)
 
@@ -121,6 +148,54 @@ class WalkingModule(MotionModule):
     def stop(self):
         if self.plan is not None:
             self._stop_requested = True
+            self.velocity = None
+
+    def _velocity_command(self, command):
+        """Start, steer or stop a walk by velocity (see the module's docstring)."""
+        values = (command.vx, command.vy, command.wz)
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+            raise ValueError('velocity %r is not finite' % (values,))
+        command, saturated = saturate(command, self.velocity_params)
+        if saturated and not self._saturated:
+            vx, vb, vy, wz = self.velocity_params.max_velocity()
+            self.publish_status(STATUS_WARN, 'walking: %s velocity beyond the step limits (forward %.3f, backward '
+                                '%.3f, sideways %.3f m/s, turning %.3f rad/s, combined within their ellipsoid): '
+                                'saturated to %s' % (command.source, vx, vb, vy, wz, command.describe()))
+        self._saturated = saturated
+        stops = command.is_zero() and command.timeout
+        if self.plan is None:
+            if self._start_requested and self._pending_plan is None and self._pending_velocity is not None:
+                if stops:                  # the walk asked for has not begun: it will not
+                    self._start_requested, self._pending_velocity = False, None
+                else:
+                    self._pending_velocity = command
+                return ''
+            if self._start_requested:
+                raise ValueError('a walk is about to start')
+            if stops:
+                return ''
+            if self._last_q is None and self.estimate is None:
+                raise ValueError('the robot has not been seen yet (no odometry)')
+            self._pending_velocity, self._pending_plan = command, None
+            self._start_requested = True
+            self._velocity_age = 0.0
+            return 'walking: velocity walk %s from %s' % (command.describe(), command.source)
+        if stops:
+            if self.velocity is None:
+                return ''
+            self.velocity = None
+            self._stop_requested = True
+            return 'walking: zero velocity from %s: stopping after the step under way' % command.source
+        self._velocity_age = 0.0
+        if self.velocity is None:          # a planned walk (or one stopping) follows the velocity from now
+            self.velocity = command
+            self._heading_goal = None
+            self._stop_requested = False
+            self._replanned_phase = None
+            return 'walking: the walk follows the velocity %s from %s from the next step' % (
+                command.describe(), command.source)
+        self.velocity = command
+        return ''
 
     def _walk_to(self, goal):
         """Plan a walk to ``goal`` (a WalkGoal in odom) from the present stance; raises
@@ -208,6 +283,7 @@ class WalkingModule(MotionModule):
         rotation = self._imu_torso_rotation(q, imu_quaternion, pose, frames)
         if rotation is not None:
             pose[:3, :3] = rotation
+        self._odometry_yaw = yaw_of(pose)
         return pose
 
     def _imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
@@ -233,6 +309,10 @@ class WalkingModule(MotionModule):
         self.arm_home = {n: dxls[n].goal_position for n in ('l_sho_pitch', 'r_sho_pitch')}
         if self._pending_plan is not None:
             self.plan, self._pending_plan = self._pending_plan, None
+        elif self._pending_velocity is not None:
+            left, right = self._stance(q_goal)
+            self.velocity, self._pending_velocity = self._pending_velocity, None
+            self.plan = self._velocity_plan(left, right, self.velocity)
         else:
             left, right = self._stance(q_goal)
             self.plan = straight_plan(left, right, self.p)
@@ -251,7 +331,8 @@ class WalkingModule(MotionModule):
         self.unsolved = 0
         self._measured_previous = None
         self._measured_velocity = None
-        self._sample_plan()
+        self._sample_plan(0)
+        self._replanned_phase = 0
         self.touchdown = None
         self._done_at = None
         self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s'
@@ -266,32 +347,110 @@ class WalkingModule(MotionModule):
             return  # already closing
         keep = phase.step_index + 1 if phase.step_index >= 0 else 0
         steps = list(self.plan.steps[:keep])
-        feet = {'left': self.plan.left, 'right': self.plan.right}
-        support = self.plan.first_support
-        for step in steps:
-            feet[step.side] = step
-            support = step.side
+        feet = self.plan.feet_after(keep)
+        support = steps[-1].side if steps else self.plan.first_support
         if steps:
             swing = 'right' if support == 'left' else 'left'
             beside = foot_beside(feet[support], swing, self.limits.foot_spacing)
             if np.hypot(beside.x - feet[swing].x, beside.y - feet[swing].y) > 1e-6 or \
                     abs(wrap_angle(beside.yaw - feet[swing].yaw)) > 1e-6:
                 steps.append(beside)
-        old = self.plan
-        self.plan = type(old)(old.left, old.right, steps, old.first_support, old.t_ss, old.t_ds, old.t_initial_ds,
-                              old.t_final_ds)
-        self._sample_plan()
+        self.plan = self.plan.replanned(keep, steps[keep:])
+        self._sample_plan(self.cycle)
         self.publish_status(STATUS_INFO, 'walking: stopping, %d steps in all' % len(steps))
 
-    def _sample_plan(self):
-        """The plan's ZMP references on the MPC's sample grid, and their anticipative tails."""
-        self.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1)
-        self.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box)
+    def _sample_plan(self, start):
+        """The plan's ZMP references on the MPC's sample grid from cycle ``start`` on, and their
+        anticipative tails."""
+        self.sample_base = int(start)
+        self.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1, start)
+        self.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box, start)
         self.zmp_tails = discounted_tails(self.zmp_samples, self.decay)
+
+    # ----------------------------------------------------------------- walking by velocity
+    def _velocity_plan(self, left, right, command):
+        """A walk by velocity from the feet ``left``, ``right`` (Footsteps, odom)."""
+        vp = self.velocity_params
+        default = 'left' if self.p.get('first_support', 'right') == 'right' else 'right'
+        swing = first_swing(command, default)
+        steps = velocity_steps({'left': left, 'right': right}, swing, command, vp.period, vp.limits,
+                               self._steps_ahead(vp.period))
+        self._plan_velocity = command
+        self._heading_goal = None
+        self.stride_gain = 1.0
+        return GaitPlan(left, right, steps, 'right' if swing == 'left' else 'left', vp.t_ss, vp.t_ds,
+                        vp.t_initial_ds, vp.t_final_ds)
+
+    def _steps_ahead(self, period):
+        """Steps planned beyond the one under way: the MPC's horizon and one step more."""
+        return int(math.ceil((self.horizon * self.control_cycle + period) / period)) + 1
+
+    def _follow_velocity(self):
+        """Each cycle of a walk by velocity: the timeout, and at the first cycle of each phase
+        the steps not yet begun re-planned (at every single support, to keep the horizon
+        covered; at a double support, when the command changed)."""
+        self._velocity_age += self.control_cycle
+        if self._heading_goal is None or self.velocity.wz != 0.0:   # turning: the heading to hold is the next one
+            self._heading_goal = self._odometry_yaw
+            self._heading_integral = 0.0
+        if self.velocity.timeout and self._velocity_age > self.velocity_params.timeout + 1e-9:
+            self.publish_status(STATUS_INFO, 'walking: no velocity command from %s for %.2f s: stopping'
+                                % (self.velocity.source, self.velocity_params.timeout))
+            self.velocity = None
+            self._apply_stop()
+            return
+        phase = self.plan.phase_at(self.t)
+        if phase.index == self._replanned_phase or phase is self.plan.phases[-1]:
+            return
+        self._replanned_phase = phase.index
+        if phase.kind == 'ss' or self.velocity != self._plan_velocity:
+            self._replan(phase)
+
+    def _replan(self, phase):
+        """The steps whose single support has not begun, again from the velocity command."""
+        plan = self.plan
+        keep = phase.step_index + 1 if phase.step_index >= 0 else 0
+        last = plan.steps[keep - 1].side if keep else plan.first_support
+        swing = 'right' if last == 'left' else 'left'
+        period = plan.t_ss + plan.t_ds
+        command = self.velocity
+        if phase.kind == 'ss' and keep >= 2:
+            self._update_stride_gain(plan, keep - 2)
+        if self.stride_gain != 1.0:
+            command = saturate(replace(command, vx=command.vx * self.stride_gain), self.velocity_params)[0]
+        if self.velocity.wz == 0.0 and None not in (self._odometry_yaw, self._heading_goal):
+            # not turning: hold the heading, turning back what the soles slipped (the IMU's yaw)
+            error = wrap_angle(self._heading_goal - self._odometry_yaw)
+            gains = self.velocity_params.heading_hold
+            self._heading_integral += error * period
+            turn = gains['p'] * error + gains['i'] * self._heading_integral
+            command = saturate(replace(command, wz=command.wz + turn), self.velocity_params)[0]
+        steps = velocity_steps(plan.feet_after(keep), swing, command, period, self.velocity_params.limits,
+                               self._steps_ahead(period))
+        self.plan = plan.replanned(keep, steps)
+        self._plan_velocity = self.velocity
+        self._sample_plan(self.cycle)
+
+    def _update_stride_gain(self, plan, index):
+        """The steps land short of their plan (the servos' give and lag): the advance step
+        ``index`` made on its support foot as odometry measured it (leg chain) against its plan
+        sets the gain applied to the forward velocity of the next steps (filtered, bounded)."""
+        feedback = self.velocity_params.stride_feedback
+        step = plan.steps[index]
+        support = plan.feet_after(index)['left' if step.side == 'right' else 'right']
+        c, s = math.cos(support.yaw), math.sin(support.yaw)
+        planned = c * (step.x - support.x) + s * (step.y - support.y)
+        if self._measured_step is None or self._measured_step[0] != step.side or abs(planned) < feedback['min_step']:
+            return
+        measured = self._measured_step[1]
+        if measured * planned <= 0.0:
+            return
+        wanted = min(max(planned / measured, 1.0), feedback['max_gain'])   # the plan already holds the gain
+        self.stride_gain += feedback['filter'] * (wanted - self.stride_gain)
 
     def _mpc(self):
         n = self.horizon
-        k = min(self.cycle, len(self.zmp_samples) - n - 1)
+        k = min(self.cycle - self.sample_base, len(self.zmp_samples) - n - 1)
         refs = self.zmp_samples[k:k + n]
         half = self.zmp_half[k:k + n]
         zmp0 = np.zeros(2)
@@ -322,6 +481,8 @@ class WalkingModule(MotionModule):
         self._sensors = sensors
         self.cycle += 1
         self.t = self.cycle * self.control_cycle
+        if self.velocity is not None:
+            self._follow_velocity()
         if self.p.get('mpc_state', 'prediction') == 'measured':
             self._measured_state(q, sensors)
         zmp, zmp_ref = self._mpc()
@@ -383,7 +544,7 @@ class WalkingModule(MotionModule):
         single support (before the first step, the first support foot), the other having landed."""
         if phase.kind == 'ss':
             return phase.support, None
-        index = self.plan.phases.index(phase)
+        index = phase.index
         previous = self.plan.phases[index - 1] if index > 0 and self.plan.phases[index - 1].kind == 'ss' else None
         if previous is not None:
             return previous.support, previous
@@ -430,6 +591,7 @@ class WalkingModule(MotionModule):
             root_yaw = yaw_of(rotation) - yaw_of(measured.torso_rotation)
             self.estimate[root] = pose_matrix(self.estimate[root][:3, 3], root_yaw)
         self.estimate[landed] = self.estimate[root] @ _flat(measured.swing_pose)
+        self._measured_step = (landed, float(measured.swing_pose[0, 3]))
 
     def _commanded_q(self, q):
         out = q.copy()

@@ -35,6 +35,7 @@ from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
 from op3_manager.ros.simulation import SimulationInterface
+from op3_manager.ros.walking_interface import WalkingInterface
 from op3_manager.ros.visualization import pose_array, walk_markers
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
                              SetJointModuleResponse, SetModule, SetModuleResponse)
@@ -117,6 +118,10 @@ class ManagerNode:
         self.walk_plans = {}      # walk id -> its (latest) plan, for the summary
         self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
         self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
+        navigation_cfg = self.ros_cfg.get('navigation', {})
+        names = (navigation_cfg.get('navigator', 'navigator'), navigation_cfg.get('walker', 'walking_module'))
+        self.walking = (WalkingInterface(self, topics, *names) if all(n in self.controller.modules for n in names)
+                        else None)
         self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = (float(self.manager_cfg.get('ini_pose_delay', 0.5))
@@ -153,7 +158,6 @@ class ManagerNode:
                                                                  bytes(m.data))))
         sub(topics['enable_offset'], Bool, lambda m: self.command(lambda: c.enable_offsets(m.data)))
         sub(topics['ini_pose'], String, lambda m: self.command(lambda: self._base_pose(m.data)))
-        sub(topics['walking_command'], String, lambda m: self.command(lambda: self._walking_command(m.data)))
         sub(topics['posture_command'], String, lambda m: self.command(lambda: self._posture_command(m.data)))
         rospy.Service(topics['get_present_joint_ctrl_modules'], GetJointModule, self._srv_get_modules)
         rospy.Service(topics['set_present_joint_ctrl_modules'], SetJointModule,
@@ -192,14 +196,6 @@ class ManagerNode:
     def _base_pose(self, pose):
         """/robotis/base/ini_pose: the base module takes all joints and moves to the pose."""
         return self._command_and_enable('base_module', pose)
-
-    def _walking_command(self, command):
-        """/robotis/walking/command: start (gives the walking module the joints first) or stop."""
-        if command == 'start':
-            return self._command_and_enable('walking_module', command)
-        if 'walking_module' not in self.controller.modules:
-            return self.controller.refuse('walking command: no walking_module is configured')
-        return self.controller.send_command('walking_module', command)
 
     def _posture_command(self, command):
         """/robotis/posture/command: stand or sit, by the stand_module or the sit_module."""
