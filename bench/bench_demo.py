@@ -32,6 +32,8 @@ def main():
         'manager_wait_for_hardware_ms': {k: stages['simulation_wait'][k] for k in ('p50', 'p99', 'mean')},
         'meets_targets': summary['real_time_factor'] >= 5.0 and walking['p99'] < 2.0,
         'balance_verdicts': summary['balance']['verdicts'],
+        # the measured ZMP (the cycle's, PyBullet's contact forces) against the MPC's first ZMP, walking
+        'zmp_tracking_error_m': summary['balance'].get('zmp_tracking_error_m'),
     })
 
 

@@ -1,7 +1,8 @@
 """Judging a run on PyBullet's ground truth: falls, the measured ZMP against the support
 polygon, foot landings against the plan, the distance walked.
 
-Inputs are ground-truth snapshots (hardware/process.py: ground_truth) in the world frame, with
+Inputs are ground-truth snapshots (hardware/world.py: ground_truth; the ZMP is the cycle's: the
+contact forces averaged over its physics substeps) in the world frame, with
 a label of what the robot was doing ('stand', 'standing', 'walk', 'sit', or anything else);
 the plan's footsteps are in the walk frame, placed in the world by the feet's true poses when
 the walk started (origin between the soles, x along the left sole). Units: m, s, N, degrees.
@@ -49,6 +50,8 @@ class BalanceJudge:
         self.start_middle = None
         self.last_walk_middle = None
         self.labels = set()
+        self._last_zmp = None        # this cycle's measured ZMP (world x, y), for the tracking error
+        self.zmp_errors = []         # m: |measured ZMP - the MPC's first ZMP| of each walking cycle
 
     def record(self, t, truth, label):
         """One cycle's ground truth while the robot does ``label``."""
@@ -77,8 +80,11 @@ class BalanceJudge:
                 del self.pending_landing[side]
                 self.landings[side].append(soles[side][:2, 3].copy())
             if force > self.p['contact_on']:
-                contact.append(soles[side])
                 self.max_sole_tilt[label] = max(self.max_sole_tilt.get(label, 0.0), _tilt_deg(soles[side]))
+            # the ZMP is the cycle's (the ground's push averaged over its substeps): its support
+            # polygon holds every sole that carried weight during the cycle
+            if truth.get('cycle_foot_force', {}).get(side, force) > self.p['contact_off']:
+                contact.append(soles[side])
         if label == 'walk' and self.walk_start is None:
             self.walk_start = walk_frame_in_world(soles['left'], soles['right'])
             self.start_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
@@ -86,6 +92,7 @@ class BalanceJudge:
             self.last_walk_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
         self.samples += 1
         zmp = truth['zmp']
+        self._last_zmp = zmp if label == 'walk' else None
         if zmp is None or not contact:
             distance = np.inf
         else:
@@ -96,6 +103,12 @@ class BalanceJudge:
             self.samples_without_zmp += 1
         if distance <= self.p['zmp_tolerance']:
             self.zmp_inside += 1
+
+    def record_zmp_command(self, zmp_world):
+        """The MPC's first ZMP of this cycle (world x, y; the controller's odom frame placed in the
+        world at the true torso): its distance to the measured ZMP joins the tracking error."""
+        if self._last_zmp is not None and zmp_world is not None and len(self.zmp_errors) < 200000:
+            self.zmp_errors.append(float(np.hypot(*(np.asarray(self._last_zmp) - np.asarray(zmp_world)[:2]))))
 
     def landed_poses(self):
         """Every landing so far as a flat 4x4 world pose at the sole's position (both feet, in
@@ -121,6 +134,10 @@ class BalanceJudge:
             'max_sole_tilt_in_contact_deg': dict(self.max_sole_tilt),
             'non_sole_ground_contacts': sorted(self.non_sole_contacts),
         }
+        if self.zmp_errors:
+            errors = np.asarray(self.zmp_errors)
+            out['zmp_tracking_error_m'] = {'mean': float(errors.mean()), 'p95': float(np.percentile(errors, 95)),
+                                           'max': float(errors.max()), 'samples': int(errors.size)}
         lowest = out['min_torso_height_standing_m']
         fell = bool(self.non_sole_contacts) or self.max_tilt > self.p['max_tilt_deg'] or (
             lowest is not None and lowest < self.p['min_torso_height'])

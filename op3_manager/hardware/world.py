@@ -83,6 +83,13 @@ class PyBulletWorld(JointBackend):
         self.gyro_noise = float(imu.get('gyro_noise', 0.0))
         self.gyro_bias = np.asarray(imu.get('gyro_bias', [0.0, 0.0, 0.0]), dtype=float)
         self.acc_noise = float(imu.get('acc_noise', 0.0))
+        # the ground's push over each cycle: normal force and its moments, summed substep by substep
+        self._pressure = [0.0, 0.0, 0.0]        # sum fz (N), sum fz x, sum fz y (N m) since the last cycle ended
+        self._cycle_pressure = None              # the last whole cycle's sums
+        self._foot_of_link = {index: side for side, index in self.foot_links.items()}
+        self._foot_pressure = {side: 0.0 for side in self.foot_links}   # sum fz per foot (N) since the last cycle
+        self._cycle_foot_force = {side: 0.0 for side in self.foot_links}  # the last cycle's mean (N)
+        self._substeps = 0
 
     def _add_armature(self, armature):
         c = self.client
@@ -121,6 +128,10 @@ class PyBulletWorld(JointBackend):
                                                  quaternion_from_matrix(inertial[:3, :3]), physicsClientId=c)
         pybullet.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         self.time = 0.0
+        self._pressure, self._cycle_pressure = [0.0, 0.0, 0.0], None
+        self._foot_pressure = {side: 0.0 for side in self.foot_links}
+        self._cycle_foot_force = {side: 0.0 for side in self.foot_links}
+        self._substeps = 0
         self.disturbances.clear()
         self._last_imu_velocity = np.zeros(3)
         self._imu_state = (None, None)
@@ -142,6 +153,20 @@ class PyBulletWorld(JointBackend):
             self._apply(wrench)
         pybullet.stepSimulation(physicsClientId=self.client)
         self.time += self.dt
+        self._add_pressure()
+
+    def _add_pressure(self):
+        """Add this substep's ground contact forces to the cycle's sums (for the cycle's ZMP)."""
+        total, feet = self._pressure, self._foot_pressure
+        for cp in pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client):
+            force, point = cp[9], cp[6]
+            total[0] += force
+            total[1] += force * point[0]
+            total[2] += force * point[1]
+            side = self._foot_of_link.get(cp[3])
+            if side is not None:
+                feet[side] += force
+        self._substeps += 1
 
     def wrench_in_world(self, wrench):
         """A BodyWrench now, in world terms: (point m, force N, torque N.m), each a 3-array."""
@@ -161,7 +186,13 @@ class PyBulletWorld(JointBackend):
             pybullet.applyExternalTorque(self.body, index, torque.tolist(), pybullet.WORLD_FRAME, physicsClientId=c)
 
     def end_cycle(self, cycle_dt):
-        """Refresh the accelerometer from the IMU link's velocity change over the cycle."""
+        """Close the cycle's ground-pressure sums; refresh the accelerometer from the IMU link's
+        velocity change over the cycle."""
+        self._cycle_pressure, self._pressure = self._pressure, [0.0, 0.0, 0.0]
+        count = max(self._substeps, 1)
+        self._cycle_foot_force = {side: total / count for side, total in self._foot_pressure.items()}
+        self._foot_pressure = {side: 0.0 for side in self._foot_pressure}
+        self._substeps = 0
         state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
         self._imu_state = (self.time, state)  # what imu() reads until the next substep
         velocity = np.asarray(state[6])
@@ -260,6 +291,15 @@ class PyBulletWorld(JointBackend):
             out[side] = {'force': forces[mask].sum(axis=0), 'normal_force': fz, 'cop': cop}
         return out
 
+    def cycle_zmp(self):
+        """The ZMP (world x, y) of the ground's push averaged over the last cycle's substeps, or
+        None if the robot was in the air. This is the physical ZMP of the cycle: the contact
+        solve of any single substep scatters it by centimetres (see docs)."""
+        if self._cycle_pressure is None or self._cycle_pressure[0] <= 1e-9:
+            return None
+        fz, mx, my = self._cycle_pressure
+        return np.array([mx / fz, my / fz])
+
     def zmp(self, contacts=None):
         """The ZMP (world x, y) from the ground contact forces, or None in flight."""
         _, points, normal, _ = self._ground_contacts() if contacts is None else self._arrays_of(contacts)
@@ -298,7 +338,9 @@ class PyBulletWorld(JointBackend):
             'torso_twist': self.torso_twist(),
             'sole_poses': {side: soles[side] for side in ('left', 'right')},
             'feet': self._foot_wrenches(names, points, normal, forces),
-            'zmp': self._zmp(points, normal),
+            'zmp': self.cycle_zmp(),
+            'zmp_last_substep': self._zmp(points, normal),
+            'cycle_foot_force': dict(self._cycle_foot_force),
             'non_sole_contacts': self._non_sole(names),
             'normal_force': float(normal.sum()),
             'com': com,

@@ -76,6 +76,7 @@ class ManagerNode:
         self.duration = float(private('duration', 0.0))
         self.summary_file = private('summary_file', '')
         topics = self.ros_cfg['topics']
+        self.walker_name = self.ros_cfg.get('navigation', {}).get('walker', 'walking_module')
         self.frame_id = self.ros_cfg['frame_id']
         self.imu_frame = self.ros_cfg['imu_frame_id']
         self.timeout = float(self.ros_cfg['command_timeout'])
@@ -115,6 +116,7 @@ class ManagerNode:
         self.markers_every = int(self.ros_cfg.get('markers_every', 5))
         self.truth_every = int(self.ros_cfg.get('ground_truth_every', 1))
         self._published_plan = None
+        self._world_from_odom = None   # 4x4: odom in the world, as tf has it (the ZMP tracking error uses it)
         self.walk_plans = {}      # walk id -> its (latest) plan, for the summary
         self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
         self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
@@ -255,6 +257,7 @@ class ManagerNode:
             self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
         if truth is not None and self._judge_again_at is None:
             self.judge.record(manager.now, truth, self.activity())
+            self._judge_zmp_command()
         if manager.cycle_index % self.truth_every == 0:
             self._publish_odometry(stamp, np.array(present), truth)
             if truth is not None:
@@ -265,6 +268,15 @@ class ManagerNode:
                 stamp, manager.stats.window_summary(), extra=[conv.bus_loss_status(self.controller.loss_monitor)]))
             # the judge's verdicts so far (JSON), for tests and dashboards while the run goes on
             self.truth_pub['balance'].publish(String(json.dumps(self.walk_results(), default=str)))
+
+    def _judge_zmp_command(self):
+        """The walking module's commanded ZMP of this cycle, placed in the world as tf places
+        odom (the true torso over the odometry's torso), for the judge's tracking error."""
+        walker = self.controller.modules.get(self.walker_name)
+        if walker is None or walker.plan is None or not walker.log or self._world_from_odom is None:
+            return
+        zmp = walker.log[-1][2]
+        self.judge.record_zmp_command((self._world_from_odom @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:2])
 
     def _transform(self, stamp, parent, child, pose):
         t = TransformStamped()
@@ -290,8 +302,10 @@ class ManagerNode:
             transforms.append(self._transform(stamp, odom, self.frame_id, odom_pose))
         if truth is not None:
             pose = truth['torso_pose']
+            if odom_pose is not None:
+                self._world_from_odom = pose @ inverse_transform(odom_pose)
             transforms.append(self._transform(stamp, world, self.frame_id, pose) if odom_pose is None else
-                              self._transform(stamp, world, odom, pose @ inverse_transform(odom_pose)))
+                              self._transform(stamp, world, odom, self._world_from_odom))
         if transforms:
             self.tf.sendTransform(transforms)
 
@@ -303,7 +317,7 @@ class ManagerNode:
         pose = truth['torso_pose']
         self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
         self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
-        walker = self.controller.modules.get('walking_module')
+        walker = self.controller.modules.get(self.walker_name)
         plan = None if walker is None else walker.plan
         if plan is not None and plan is not self._published_plan:
             self._published_plan = plan

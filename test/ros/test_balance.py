@@ -50,11 +50,13 @@ class Balance(unittest.TestCase):
         cls.balance = cls.summary['balance']
         b = cls.balance
         print('balance: fell %s, max tilt %.1f deg, min torso %.3f m, ZMP inside %.2f %% (worst %.4f m), '
-              'distance %.3f m of %.3f m, steps %d, max landing error %s m, real-time factor %.2f'
+              'distance %.3f m of %.3f m, steps %d, max landing error %s m, real-time factor %.2f, ZMP tracking '
+              'error (against the MPC\'s first ZMP) %s'
               % (b['fell'], b['max_torso_tilt_deg'], b['min_torso_height_standing_m'] or -1,
                  100 * b['zmp_inside_ratio'],
                  b['zmp_worst_excursion_m'] or 0.0, b.get('distance_walked_m', -1), b.get('planned_distance_m', -1),
-                 b['steps_taken'], b['max_landing_error_m'], cls.summary['real_time_factor']))
+                 b['steps_taken'], b['max_landing_error_m'], cls.summary['real_time_factor'],
+                 b.get('zmp_tracking_error_m')))
 
     def test_sequence_completed(self):
         self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_INFO, 'sequence: complete', 5.0))

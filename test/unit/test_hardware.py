@@ -374,3 +374,13 @@ def test_a_wrench_in_a_links_axes_is_that_links_rotation_of_the_world_one(model)
         hw.close()
     assert ends[0][0] > 0.005
     assert np.linalg.norm(ends[1] - ends[0]) < 0.001
+
+
+def test_the_cycle_zmp_of_a_robot_standing_still_is_under_its_com_and_quiet():
+    """The judge's ZMP (the contact forces averaged over the cycle's substeps) against the last
+    substep's contact solve: standing still, it scatters a fifth as much or less, around the CoM."""
+    from op3_manager.evaluation.standing_zmp import standing_zmp_noise
+    noise = standing_zmp_noise(stand_until=10.0, window=1.5)
+    for axis in range(2):
+        assert noise.cycle_std[axis] < 0.2 * noise.last_substep_std[axis]
+        assert abs(noise.cycle_mean_from_com[axis]) < 0.001

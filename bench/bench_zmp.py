@@ -1,0 +1,26 @@
+"""Benchmark: the measured ZMP standing still, the judge's measurement (in-process hardware, no
+ROS). The cycle's ZMP (the contact forces averaged over its eight physics substeps) against the
+last substep's contact solve alone; with the configured leg gains (P 1600, D 3000) and with the
+legs' D gain at 0, which shows where the remaining noise comes from (the D term on single-tick
+flips of the encoders: a 500 Hz buzz). Target: std under 2 mm standing."""
+import dataclasses
+
+from common import write_result
+from op3_manager.evaluation.standing_zmp import standing_zmp_noise
+
+TARGET_STD_M = 0.002
+
+
+def main():
+    configured = standing_zmp_noise()
+    without_d = standing_zmp_noise(leg_gains={'p': 1600, 'i': 0, 'd': 0})
+    write_result('zmp', {
+        'configured_leg_gains': dataclasses.asdict(configured),
+        'legs_d_gain_0': dataclasses.asdict(without_d),
+        'target_std_m': TARGET_STD_M,
+        'meets_target': bool(max(configured.cycle_std) < TARGET_STD_M),
+    })
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,61 @@
+"""The measured ZMP's noise while the robot stands still (in-process hardware, no ROS).
+
+The robot stands up (the stand module) and stands for a while; over the standing window each
+cycle's ground truth gives the ZMP two ways: the cycle's (the contact forces averaged over its
+physics substeps: what the judge uses) and the last substep's contact solve alone. A static
+robot's ZMP is under its whole-body CoM; the scatter around it is the measurement's noise.
+Units: m, s.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from op3_manager import config as cfg
+from op3_manager.framework.manager import Manager
+from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.robot.model import RobotModel
+
+
+@dataclass(frozen=True)
+class StandingZmpNoise:
+    cycle_std: tuple            # (x, y) m: the cycle-averaged ZMP's standard deviation
+    last_substep_std: tuple     # (x, y) m: the last substep's contact ZMP's
+    cycle_mean_from_com: tuple  # (x, y) m: the cycle-averaged ZMP's mean less the CoM's
+    com_std: tuple              # (x, y) m: how much the CoM itself moved
+    torso_angular_speed: float  # rad/s, median: the servos' buzz shows here
+    cycles: int
+
+
+def standing_zmp_noise(stand_until=12.0, window=3.0, leg_gains=None):
+    """Stand up, then measure over ``window`` s of standing (robot time). ``leg_gains``
+    ({p, i, d}, Dynamixel units): the stand module's leg servo gains instead of the config's."""
+    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
+    hardware = build_hardware(model, load_hardware_config())
+    manager_cfg = cfg.load_yaml('manager.yaml')['manager']
+    if leg_gains is not None:
+        for module in manager_cfg['motion_modules']:
+            if module['name'] == 'stand_module':
+                module['params']['overrides'] = {'servo_gains': {'legs': dict(leg_gains)}}
+    manager = Manager(model, hardware, manager_cfg)
+    c = manager.controller
+    try:
+        manager.step()
+        manager.submit(lambda: (c.send_command('stand_module', 'stand'), c.enable_module('stand_module')))
+        while manager.now < stand_until:
+            manager.step()
+        rows = []
+        while manager.now < stand_until + window:
+            manager.step()
+            truth = hardware.world.ground_truth()
+            rows.append(np.concatenate([truth['zmp'], truth['zmp_last_substep'], truth['com'][:2],
+                                        [np.linalg.norm(truth['torso_twist'][1])]]))
+    finally:
+        manager.close()
+        hardware.close()
+    a = np.array(rows)
+
+    def pair(values):
+        return tuple(float(v) for v in values)
+    return StandingZmpNoise(pair(a[:, 0:2].std(axis=0)), pair(a[:, 2:4].std(axis=0)),
+                            pair(a[:, 0:2].mean(axis=0) - a[:, 4:6].mean(axis=0)), pair(a[:, 4:6].std(axis=0)),
+                            float(np.median(a[:, 6])), len(a))
