@@ -34,9 +34,14 @@ walking:
   horizon: 100               # MPC samples of one control cycle (0.8 s)
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
-  mpc_state: prediction      # prediction (the MPC's own) or measured (kinematics + IMU; see README)
-  measured_gain: 1.0         # with measured: the share of the measurement blended into the prediction
-  measured_velocity_filter: 0.3  # with measured: low-pass factor of the CoM velocity difference
+  mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; see README) or
+                             # estimated (measured less its slow bias against the prediction)
+  measured_gain: 1.0         # with measured/estimated: the share of the measurement blended into the prediction
+  measured_velocity_filter: 0.3  # with measured/estimated: low-pass factor of the CoM velocity difference
+  bias_time_constant: 1.0    # s, with estimated: the bias follows (measured - predicted) this slowly
+  gyro_damping:              # modules/gyro_damping.py: leg goals offset against the torso's rotation (IMU)
+    enabled: true
+    gains: {hip_roll: 0.0175, knee: 0.0, ank_pitch: 0.045, ank_roll: 0.035}   # rad per rad/s (ROBOTIS': 0.05 x 0.35, 0.9, 0.7)
   t_ss: 0.40                 # s single support
   t_ds: 0.24                 # s double support
   t_initial_ds: 0.64         # s before the first step

@@ -30,14 +30,16 @@ from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelStat
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import (Footstep, GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
+from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
+from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
                                                velocity_steps)
 from op3_manager.robot.geometry import pose_matrix, yaw_matrix
-from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, skew, wrap_angle, yaw_of
+from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
 
 
 class WalkingModule(MotionModule):
@@ -93,6 +95,9 @@ class WalkingModule(MotionModule):
                             max_iter_inner=int(p.get('mpc_max_iter_inner', 50))) for _ in range(2)]
         self.box = np.asarray(p['zmp_box'], dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
+        gyro = p['gyro_damping']
+        self.gyro_damping = GyroDamping(self.kin, gyro['gains']) if gyro['enabled'] else None
+        self._imu_in_body = None
 
     def on_module_disable(self):
         """The module lost its joints (a safety stop took them at once): the walk is abandoned."""
@@ -329,8 +334,8 @@ class WalkingModule(MotionModule):
         self.t = 0.0
         self.cycle = 0
         self.unsolved = 0
-        self._measured_previous = None
-        self._measured_velocity = None
+        self.estimator = CoMEstimator(self.lip.eta, self.control_cycle, float(self.p['measured_velocity_filter']),
+                                      float(self.p['bias_time_constant']))
         self._sample_plan(0)
         self._replanned_phase = 0
         self.touchdown = None
@@ -483,8 +488,9 @@ class WalkingModule(MotionModule):
         self.t = self.cycle * self.control_cycle
         if self.velocity is not None:
             self._follow_velocity()
-        if self.p.get('mpc_state', 'prediction') == 'measured':
-            self._measured_state(q, sensors)
+        if self.p['mpc_state'] in ('measured', 'estimated'):
+            self._estimate(q, sensors)
+            self._measured_state()
         zmp, zmp_ref = self._mpc()
         com_ref = np.array([self.state[0][0], self.state[1][0], self.com_height])
         com_vel = np.array([self.state[0][1], self.state[1][1], 0.0])
@@ -503,40 +509,41 @@ class WalkingModule(MotionModule):
                                     other_pose, other_vel, support_weight=weight, com_acc=com_acc, zmp=zmp)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
+        if self.gyro_damping is not None and sensors and 'gyro_x' in sensors:
+            self._damp(q, sensors)
         self._swing_arms()
         self.log.append((self.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind, phase.step_index))
         if len(self.log) > 20000:
             del self.log[:10000]
         self._finish_if_done()
 
-    def _measured_state(self, q, sensors):
-        """The MPC's state from the measured CoM: the leg chain from the root sole (measured
-        joints), tilted by what the IMU sees beyond what the chain explains (a sole rolling on
-        its edge), placed in the walk frame by the root foot's pose; the velocity a low-passed
-        difference. ``measured_gain`` in [0, 1] blends it into the MPC's own prediction (1: the
-        measurement replaces it)."""
+    def _damp(self, q, sensors):
+        """Gyro damping on the leg goals (gyro_damping.py): the IMU's rates in body_link axes."""
+        if self._imu_in_body is None:
+            self._imu_in_body = self.kin.link_pose(q, self.robot.config['imu_link'])[:3, :3]
+        omega = self._imu_in_body @ np.array([sensors['gyro_x'], sensors['gyro_y'], sensors['gyro_z']])
+        for name, offset in self.gyro_damping.offsets(q, omega).items():
+            self.result[name].goal_position += offset
+
+    def _estimate(self, q, sensors):
+        """This cycle's measured CoM into the estimator (state_estimation.py: the leg chain from
+        the root sole and the IMU, placed by the root foot's pose), its bias taken against the
+        MPC's prediction for this cycle when the estimate is used bias-corrected."""
         root, _ = self._root(self.plan.phase_at(self.t))
-        task = self.kin.support_task(q, root.side)
-        com_in_sole = task.com
-        quaternion = _imu_quaternion(sensors)
-        if quaternion is not None:
-            imu = matrix_from_quaternion(quaternion)
-            up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
-            up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
-            tilt = _rotation_between(up_chain, up_measured)
-            com_in_sole = task.torso_rotation @ tilt.T @ task.torso_rotation.T @ com_in_sole
-        com = (self.feet[root.side] @ np.append(com_in_sole, 1.0))[:3]
-        alpha = float(self.p.get('measured_velocity_filter', 0.3))
-        gain = float(self.p.get('measured_gain', 1.0))
-        if self._measured_velocity is None:
-            self._measured_velocity = np.zeros(2)
+        com = measured_com(self.kin.support_task(q, root.side), self.feet[root.side], _imu_quaternion(sensors))
+        corrected = self.p['mpc_state'] == 'estimated'
+        predicted = np.array([self.state[0][0], self.state[1][0]])
+        self._estimated = self.estimator.update(com[:2], predicted if corrected else None)
+
+    def _measured_state(self):
+        """The MPC's state from the estimate (raw with ``mpc_state: measured``, less its slow
+        bias with ``estimated``). ``measured_gain`` in [0, 1] blends it into the MPC's own
+        prediction (1: the estimate replaces it)."""
+        position, velocity = self._estimated
+        gain = float(self.p['measured_gain'])
         for axis in range(2):
-            if self._measured_previous is not None:
-                velocity = (com[axis] - self._measured_previous[axis]) / self.control_cycle
-                self._measured_velocity[axis] = (1.0 - alpha) * self._measured_velocity[axis] + alpha * velocity
-            measured = np.array([com[axis], self._measured_velocity[axis]])
+            measured = np.array([position[axis], velocity[axis]])
             self.state[axis] = self.state[axis] + gain * (measured - self.state[axis])
-        self._measured_previous = com[:2].copy()
 
     def _root(self, phase):
         """(the root foot of the kinematic controller, the single support just ended or None).
@@ -636,13 +643,3 @@ def _imu_quaternion(sensors):
 def _flat(pose):
     """A sole pose put flat on the ground: its yaw and x, y only."""
     return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw_of(pose))
-
-
-def _rotation_between(a, b):
-    """The smallest rotation taking unit vector a to unit vector b."""
-    v = np.cross(a, b)
-    c = float(np.dot(a, b))
-    if np.linalg.norm(v) < 1e-12:
-        return np.eye(3)
-    k = skew(v)
-    return np.eye(3) + k + k @ k / (1.0 + c)
