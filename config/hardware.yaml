@@ -19,7 +19,7 @@ hardware:
     viscous_friction: 0.23      # N.m.s/rad
     coulomb_friction: 0.03      # N.m
     coulomb_smoothing_speed: 0.01  # rad/s: friction = coulomb * tanh(w / this), stable at 1 kHz
-    armature: 0.01              # kg.m^2, reflected rotor inertia (see README: how it is modelled)
+    armature: 0.01              # kg.m^2, reflected rotor inertia (see docs/architecture.md: how it is modelled)
     backlash: 0.0               # rad of slop (about 0.0044 on the real servo); 0 = off
     overload_time: 1.0          # s at the torque limit before the overload error trips
     overload_margin: 0.98       # fraction of the available torque that counts as "at the limit"

@@ -6,7 +6,7 @@ kinematic_control:
   task_error_from: commanded # task error of the commanded joints; or measured
   max_joint_rate: 4.8        # rad/s: the XM430-W350's no-load speed
   deflection_compensation:
-    enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see README)
+    enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see docs/walking.md, "Landing accuracy")
     stiffness: 37.74         # N.m/rad of the legs' P loop: P 1600 -> (1600/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
     joints: [hip_roll, hip_pitch, knee, ank_pitch, ank_roll]
     acceleration: true       # the ground's push is m (g + a), a the LIP's CoM acceleration (not the weight alone)
@@ -20,7 +20,7 @@ servo_gains:
   # position P/I/D gains (Dynamixel units) the stand, walk and sit modules ask of the leg servos;
   # the OP3's init file has P 800, I 0, D 0 (about 19 N.m/rad: the legs sag under the body's
   # weight and the swing leg lags its cubic by some 70 ms). P 1600 doubles the stiffness, D 3000
-  # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see README, "landing accuracy").
+  # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see docs/walking.md, "Landing accuracy").
   # deflection_compensation's stiffness must follow p (test_walking_maths checks it).
   legs: {p: 1600, i: 0, d: 3000}
 posture:
@@ -34,7 +34,7 @@ walking:
   horizon: 100               # MPC samples of one control cycle (0.8 s)
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
-  mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; see README) or
+  mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; docs/design-notes.md) or
                              # estimated (measured less its slow bias against the prediction)
   measured_gain: 1.0         # with measured/estimated: the share of the measurement blended into the prediction
   measured_velocity_filter: 0.3  # with measured/estimated: low-pass factor of the CoM velocity difference
@@ -56,7 +56,7 @@ walking:
   mpc_max_iter: 200          # proxsuite iterations (outer) per solve: a bound for the 8 ms cycle
   mpc_max_iter_inner: 50
   landing_measure_at: 0.5    # odometry places a landed sole through the leg chain until this fraction of the double support
-  footstep_feedback: planned   # the controller's feet: the plan's, or 'measured' (odometry's landings; see README)
+  footstep_feedback: planned   # the controller's feet: the plan's, or 'measured' (odometry's landings; docs/walking.md)
   arm_swing: {offset: 0.1, amplitude: 0.15}   # rad, shoulder pitch, at the gait frequency
   settle_time: 0.5           # s of standing after the last step before the walk reports done
 sequencer:
@@ -80,7 +80,7 @@ planner:
 velocity_walking:
   # walking by velocity (/cmd_vel, ROBOTIS' /robotis/walking/*): footsteps generated online
   # (modules/velocity_walk.py). Quicker steps than the goal walks' (measured: 1 m at these
-  # timings and strides, ZMP inside 99.9 %, tilt 4-5 deg; README, "Walking by velocity")
+  # timings and strides, ZMP inside 99.9 %, tilt 4-5 deg; docs/walking.md, "Walking by velocity")
   t_ss: 0.30                 # s single support
   t_ds: 0.12                 # s double support (a step of 0.42 s)
   t_initial_ds: 0.48         # s before the first step
@@ -100,7 +100,7 @@ velocity_walking:
     turn: 0.29               # rad for the leading foot, half that for the other: 0.52 rad/s
 navigation:
   # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
-  position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see README)
+  position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see docs/walking.md, "Landing accuracy")
   yaw_tolerance_deg: 1.0    # a side walk can end 1.9 deg turned: one short turn in place corrects it
   max_corrections: 2         # short correcting walks when the stance is beyond the tolerances
 fall_guard:                  # modules/fall_guard.py: a fall, from the IMU alone, and the safe stop

@@ -6,7 +6,7 @@ force (m/s^2) in ``imu_link`` axes. Physics runs at ``physics_dt`` (1 kHz) with 
 applied through PyBullet's TORQUE_CONTROL (the servo model adds the gearbox friction).
 
 Armature: PyBullet has no joint armature, so the reflected rotor inertia is added to each
-joint's child link, about the joint axis only (see README, "servo model").
+joint's child link, about the joint axis only (see docs/architecture.md, the servo model).
 """
 import numpy as np
 import pybullet

@@ -9,11 +9,11 @@ the last command ('commanded'). The task error is taken from the measured joints
 command ('task_error_from'). On the XM430's compliant position loop (about 19 N.m/rad) with
 the bus's two-cycle pipeline, the measured variants fail: a measured base drops the servo
 error that holds the robot up against gravity, and a measured error closes a 60 1/s loop
-around 30-50 ms of servo and bus lag, which oscillates (see README, "kinematic control").
+around 30-50 ms of servo and bus lag, which oscillates (see docs/walking.md, "Kinematic control on compliant servos").
 World references are turned into the support sole's frame with the support foot's planned
 world pose. On top of the integrated command the goals get two feed-forwards: the servos' give
 under the ground's push (``deflection_compensation``) and a lead of the swing leg's motion by
-the servo loop's lag (``velocity_lead``); see README, "Landing accuracy". Units: metres,
+the servo loop's lag (``velocity_lead``); see docs/walking.md, "Landing accuracy". Units: metres,
 radians, seconds.
 """
 import numpy as np

@@ -125,7 +125,7 @@ class ManagerInterface(unittest.TestCase):
         factor = getattr(self, 'factor', None)
         self.assertIsNotNone(factor, 'test_05 measured nothing')
         if factor < 5.0:
-            self.skipTest('NOT MET: lockstep runs %.2fx real time (target 5x); see README, "Figures"' % factor)
+            self.skipTest('NOT MET: lockstep runs %.2fx real time (target 5x); see docs/measurements.md' % factor)
 
 
 if __name__ == '__main__':

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: what a user sees of a run.
 
-While the demonstration runs (recording its bag): every topic the README lists carries data.
+While the demonstration runs (recording its bag): every topic docs/interface.md lists carries data.
 When it is done: the bag is closed; the report tool writes its PNGs, and what it plotted
 matches the bag (footsteps planned and landed, cycles); then the bag is played back on a
 master of its own under Xvfb with rviz, a screenshot is taken, and the 3D view must show the

@@ -55,3 +55,25 @@ def test_the_dependency_check_names_what_is_missing_and_its_debian_package():
     assert checker.problem('x', 'command', 'x', 'no-such-command-here', '') == \
         'the command no-such-command-here is not on PATH'
     assert checker.main([]) == 0   # this machine has everything package.xml names
+
+
+def test_the_readme_is_short_and_its_links_exist():
+    with open(os.path.join(ROOT, 'README.md')) as f:
+        text = f.read()
+    assert len(text.splitlines()) <= 150
+    for link in ('docs/interface.md', 'docs/architecture.md', 'docs/walking.md', 'docs/testing.md',
+                 'docs/measurements.md', 'docs/design-notes.md', 'CHANGELOG.md'):
+        assert link in text and os.path.exists(os.path.join(ROOT, link)), link
+
+
+def test_make_bench_can_write_its_figures_into_the_measurements():
+    with open(os.path.join(ROOT, 'docs', 'measurements.md')) as f:
+        text = f.read()
+    import importlib.util
+    spec = importlib.util.spec_from_file_location('write_measurements',
+                                                  os.path.join(ROOT, 'scripts', 'write_measurements.py'))
+    writer = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(writer)
+    assert writer.BEGIN in text and writer.END in text
+    rows = dict(writer._flatten({'a': {'b': 1.234567, 'trials': [1]}, 'cases': [{'case': 'x', 'v': 2}]}))
+    assert rows == {'a.b': 1.234567, 'cases[x].case': 'x', 'cases[x].v': 2}
