@@ -7,6 +7,8 @@ import os
 
 import yaml
 
+from op3_manager.errors import ConfigError
+
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG_DIR = os.path.join(PACKAGE_ROOT, 'config')
 
@@ -23,7 +25,7 @@ def load_yaml(path):
     with open(path) as f:
         data = yaml.safe_load(f) or {}
     if not isinstance(data, dict):
-        raise ValueError('%s: the top level must be a mapping' % path)
+        raise ConfigError('%s: the top level must be a mapping' % path)
     return data
 
 

@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from op3_manager.errors import ConfigError
+
 
 @dataclass(frozen=True)
 class RealTimeBounds:
@@ -24,7 +26,7 @@ class RealTimeBounds:
         keys = ('p50_error', 'p99_error', 'min_cycles_fraction', 'period_resolution')
         missing = [k for k in keys if k not in section]
         if missing:
-            raise ValueError('evaluation.yaml realtime: missing %s' % ', '.join(missing))
+            raise ConfigError('evaluation.yaml realtime: missing %s' % ', '.join(missing))
         return cls(**{k: float(section[k]) for k in keys})
 
 

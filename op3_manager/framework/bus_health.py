@@ -10,6 +10,7 @@ packets expected (joints x cycles).
 """
 from dataclasses import dataclass, field
 
+from op3_manager.errors import ConfigError
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN
 
 
@@ -39,7 +40,7 @@ class LossWindow:
 class PacketLossMonitor:
     def __init__(self, joint_names, window_cycles, cycle_seconds, change_ratio):
         if int(window_cycles) < 1 or float(change_ratio) <= 0.0:
-            raise ValueError('bus loss report: window_cycles >= 1 and change_ratio > 0')
+            raise ConfigError('bus loss report: window_cycles >= 1 and change_ratio > 0')
         self.joint_names = list(joint_names)
         self.window_cycles = int(window_cycles)
         self.cycle_seconds = float(cycle_seconds)
@@ -56,7 +57,7 @@ class PacketLossMonitor:
         """From ``manager.bus_loss_report`` (config/manager.yaml): window (s), change_ratio."""
         missing = [k for k in ('window', 'change_ratio') if k not in section]
         if missing:
-            raise ValueError('manager.bus_loss_report: missing %s (config/manager.yaml)' % ', '.join(missing))
+            raise ConfigError('manager.bus_loss_report: missing %s (config/manager.yaml)' % ', '.join(missing))
         return cls(joint_names, round(float(section['window']) / cycle_seconds), cycle_seconds,
                    float(section['change_ratio']))
 

@@ -11,6 +11,8 @@ Times are seconds.
 """
 import time
 
+from op3_manager.errors import ConfigError
+
 
 class CycleTiming:
     """What a clock reports for one cycle."""
@@ -50,7 +52,7 @@ class RealTimeClock:
         self.overrun_reset = float(overrun_reset)
         self.min_period = float(min_period)
         if not 0.0 <= self.min_period <= self.period:
-            raise ValueError('min_period %.4f s must be between 0 and the period %.4f s'
+            raise ConfigError('min_period %.4f s must be between 0 and the period %.4f s'
                              % (self.min_period, self.period))
         self.clock = clock
         self.sleep = sleep
@@ -65,7 +67,7 @@ class RealTimeClock:
         keys = ('spin', 'overrun_threshold', 'overrun_reset', 'min_period')
         missing = [k for k in keys if k not in settings]
         if missing:
-            raise ValueError('manager.realtime_clock: missing %s (config/manager.yaml)' % ', '.join(missing))
+            raise ConfigError('manager.realtime_clock: missing %s (config/manager.yaml)' % ', '.join(missing))
         return cls(period, **{k: float(settings[k]) for k in keys})
 
     def now(self):

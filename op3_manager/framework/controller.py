@@ -22,7 +22,7 @@ from op3_manager.config import load_yaml
 from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState,
                                           is_finite_number)
-from op3_manager.hardware.control_table import ControlTableError
+from op3_manager.errors import CommandRefused, ConfigError, ControlTableError
 
 NONE = 'none'
 DIRECT_MODE = 'DirectControlMode'
@@ -70,11 +70,11 @@ class Controller:
             module.owner_of = self._owner_of  # who drives a joint now (read only)
             module.initialize(self.control_cycle * 1000.0, model)
             if module.control_mode not in CONTROL_MODES:
-                raise ValueError('module %s has control mode %r (one of %s)'
+                raise ConfigError('module %s has control mode %r (one of %s)'
                                  % (module.name, module.control_mode, CONTROL_MODES))
             bad = [j for j in module.result if j not in self.dxls]
             if bad:
-                raise ValueError('module %s drives unknown joints %s' % (module.name, bad))
+                raise ConfigError('module %s drives unknown joints %s' % (module.name, bad))
         for sensor in self.sensor_modules:
             sensor.initialize(self.control_cycle * 1000.0, model)
 
@@ -178,12 +178,18 @@ class Controller:
             return
         try:
             text = self.modules[target].handle_command(command)
-            if text:
-                self.report(STATUS_INFO, target, text)
-            requester.command_result(target, command, True, text or 'ok')
-        except ValueError as exc:
+        except CommandRefused as exc:
             self.report(STATUS_ERROR, target, 'command %r refused: %s' % (command, exc))
             requester.command_result(target, command, False, str(exc))
+            return
+        except Exception as exc:  # a fault of the module, not a refusal: said so, the loop goes on
+            reason = _fault(target, command, exc)
+            self.report(STATUS_ERROR, target, reason)
+            requester.command_result(target, command, False, reason)
+            return
+        if text:
+            self.report(STATUS_INFO, target, text)
+        requester.command_result(target, command, True, text or 'ok')
 
     def _owner_of(self, joint):
         return self.owner.get(joint, NONE)
@@ -194,8 +200,10 @@ class Controller:
             return self.refuse('unknown module %r' % target)
         try:
             text = self.modules[target].handle_command(command)
-        except ValueError as exc:
+        except CommandRefused as exc:
             return self.refuse('%s: %s' % (target, exc))
+        except Exception as exc:  # a fault of the module, not a refusal: said so, the loop goes on
+            return self.refuse(_fault(target, command, exc))
         if text:
             self.report(STATUS_INFO, target, text)
         return True, 'ok'
@@ -213,8 +221,8 @@ class Controller:
         self.ownership_changed = True
         try:
             module.on_module_disable()
-        except Exception:  # its own clean-up failing too changes nothing
-            pass
+        except Exception as exc:  # its clean-up failing too: said, and the joints still hold
+            self.report(STATUS_ERROR, module.name, 'on_module_disable() raised %s: %s' % (type(exc).__name__, exc))
 
     def _goal_for(self, joint):
         """(goal rad, owner name) of a joint this cycle, from its owner or held."""
@@ -438,15 +446,15 @@ class Controller:
                 data = yaml.safe_load(f) or {}
             offsets = data.get('offset', data)
             if not isinstance(offsets, dict):
-                raise ValueError('no "offset" mapping')
+                raise CommandRefused('no "offset" mapping')
             parsed = {}
             for joint, value in offsets.items():
                 if joint not in self.dxls:
-                    raise ValueError('unknown joint %r' % joint)
+                    raise CommandRefused('unknown joint %r' % joint)
                 if not is_finite_number(value) or abs(float(value)) > math.pi:
-                    raise ValueError('offset of %s is %r' % (joint, value))
+                    raise CommandRefused('offset of %s is %r' % (joint, value))
                 parsed[joint] = float(value)
-        except (OSError, ValueError, yaml.YAMLError) as exc:
+        except (OSError, CommandRefused, yaml.YAMLError) as exc:
             return self.refuse('load_offset %s: %s' % (path, exc))
         self.offsets = {n: parsed.get(n, 0.0) for n in self.joint_names}
         self.report(STATUS_INFO, 'controller', 'offsets loaded from %s (%d joints)' % (path, len(parsed)))
@@ -461,6 +469,12 @@ class Controller:
         """Report a refused request as STATUS_ERROR; (False, reason)."""
         self.report(STATUS_ERROR, 'controller', reason)
         return False, reason
+
+
+def _fault(target, command, exc):
+    """The words for a command handler that raised something other than a refusal."""
+    return 'command %r failed in %s: %s: %s (a fault of the module, not a refusal)' % (
+        command, target, type(exc).__name__, exc)
 
 
 def _check_byte_write(table, item, data):

@@ -12,6 +12,7 @@ import queue
 import threading
 import time
 
+from op3_manager.errors import ConfigError
 from op3_manager.framework.clock import LockstepClock, RealTimeClock
 from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.controller import Controller
@@ -54,7 +55,7 @@ class Manager:
         for name in manager_cfg.get('enable_at_start', []) or []:
             ok, reason = self.controller.enable_module(name)
             if not ok:
-                raise ValueError('enable_at_start: %s' % reason)
+                raise ConfigError('enable_at_start: %s' % reason)
         self.stats = TimingStats(period)
         self.commands = queue.Queue()
         self.imu = None

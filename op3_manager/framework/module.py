@@ -7,6 +7,8 @@ owns it. Modules never touch the bus, ROS or PyBullet.
 """
 import math
 
+from op3_manager.errors import CommandRefused
+
 STATUS_INFO = 1
 STATUS_WARN = 2
 STATUS_ERROR = 3
@@ -101,8 +103,8 @@ class MotionModule:
 
     def handle_command(self, command):
         """A command addressed to this module from outside (a string); return a status text
-        or raise ValueError with the reason it is refused. Default: none understood."""
-        raise ValueError('%s takes no commands' % self.name)
+        or raise CommandRefused with the reason it is refused. Default: none understood."""
+        raise CommandRefused('%s takes no commands' % self.name)
 
     def publish_status(self, level, text):
         """Queue a status report (STATUS_INFO / WARN / ERROR) for /robotis/status."""

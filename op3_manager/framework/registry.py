@@ -5,10 +5,11 @@ a service is ever imported.
 """
 import importlib
 
+from op3_manager.errors import ConfigError
 from op3_manager.framework.module import MotionModule, SensorModule
 
 
-class ModuleConfigError(ValueError):
+class ModuleConfigError(ConfigError):
     """A module entry of the configuration that cannot be loaded."""
 
 

@@ -8,10 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
-class ControlTableError(ValueError):
-    """A refused read or write (unknown item, read-only, out of range, EEPROM with torque on)."""
-
+from op3_manager.errors import ControlTableError  # noqa: F401  (raised here: an access the table refuses)
 
 @dataclass(frozen=True)
 class Item:

@@ -13,8 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.errors import CommandRefused, ConfigError
 
-class WrenchRefused(ValueError):
+
+class WrenchRefused(CommandRefused):
     """A requested wrench that is not applied; the message says why."""
 
 
@@ -47,7 +49,7 @@ class DisturbanceLimits:
         keys = ('max_force', 'max_torque', 'max_duration')
         missing = [k for k in keys if k not in section]
         if missing:
-            raise ValueError('hardware.world.disturbances: missing %s (config/hardware.yaml)' % ', '.join(missing))
+            raise ConfigError('hardware.world.disturbances: missing %s (config/hardware.yaml)' % ', '.join(missing))
         return cls(**{k: float(section[k]) for k in keys})
 
 

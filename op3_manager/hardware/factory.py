@@ -2,6 +2,7 @@
 from dataclasses import dataclass
 
 from op3_manager import config as cfg
+from op3_manager.errors import ConfigError
 from op3_manager.hardware.bus import DynamixelBus
 from op3_manager.hardware.joint_backend import RigidJointBackend
 from op3_manager.hardware.simulated_servos import SimulatedServos, load_device
@@ -42,6 +43,6 @@ def build_hardware(model, hw_cfg, backend='pybullet', gui=None, initial_q=None, 
         world = RigidJointBackend(model.joint_names, rigid_inertia, dt=float(hw_cfg['world']['physics_dt']),
                                   coulomb=float(hw_cfg['servo']['coulomb_friction']), initial=q0)
     else:
-        raise ValueError('unknown hardware backend %r (pybullet or memory)' % backend)
+        raise ConfigError('unknown hardware backend %r (pybullet or memory)' % backend)
     servos = SimulatedServos(model, world, hw_cfg['servo'], device)
     return Hardware(bus=DynamixelBus(servos, hw_cfg['bus']), servos=servos, world=world)

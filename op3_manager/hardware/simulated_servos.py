@@ -7,6 +7,7 @@ present_* items, which the bus samples.
 import numpy as np
 
 from op3_manager import config as cfg
+from op3_manager.errors import ConfigError
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
 from op3_manager.hardware.servo import ServoBank
 from op3_manager.hardware.units import Units
@@ -40,10 +41,10 @@ class SimulatedServos:
         self.tables = make_control_tables(model, self.device, servo_cfg)
         self.backend = backend
         if tuple(backend.joint_names) != tuple(model.joint_names):
-            raise ValueError('the backend must drive the model joints in the model order')
+            raise ConfigError('the backend must drive the model joints in the model order')
         self.bank = ServoBank(model.joint_names, self.tables, self.device, servo_cfg)
         if abs(self.bank.period - backend.dt) > 1e-12:
-            raise ValueError('the firmware period (%g s) must equal the physics step (%g s)'
+            raise ConfigError('the firmware period (%g s) must equal the physics step (%g s)'
                              % (self.bank.period, backend.dt))
         q, _ = backend.joint_states()
         self._hold(q)

@@ -6,6 +6,7 @@ profile ('minimum_jerk' or 'cubic').
 """
 import math
 
+from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
 from op3_manager.modules.trajectory import cubic_blend, minimum_jerk
 
@@ -29,7 +30,7 @@ class BaseModule(MotionModule):
 
     def handle_command(self, command):
         if command not in self.poses:
-            raise ValueError('unknown pose %r (known: %s)' % (command, ', '.join(sorted(self.poses))))
+            raise CommandRefused('unknown pose %r (known: %s)' % (command, ', '.join(sorted(self.poses))))
         self._requested = command
         return 'moving to %s in %.1f s' % (command, self.move_time)
 

@@ -18,6 +18,7 @@ radians, seconds.
 """
 import numpy as np
 
+from op3_manager.errors import ConfigError
 from op3_manager.robot.dls import dls_step
 from op3_manager.robot.geometry import yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
@@ -42,10 +43,10 @@ class KinematicController:
         self.sigma = float(params['sigma'])
         self.base = params.get('integrate_from', 'measured')
         if self.base not in ('measured', 'commanded'):
-            raise ValueError('integrate_from must be measured or commanded, not %r' % self.base)
+            raise ConfigError('integrate_from must be measured or commanded, not %r' % self.base)
         self.feedback = params.get('task_error_from', 'measured')
         if self.feedback not in ('measured', 'commanded'):
-            raise ValueError('task_error_from must be measured or commanded, not %r' % self.feedback)
+            raise ConfigError('task_error_from must be measured or commanded, not %r' % self.feedback)
         self.max_rate = float(params.get('max_joint_rate', self.model.joints[0].velocity))
         comp = params.get('deflection_compensation', {}) or {}
         self.compensate = bool(comp.get('enabled', False))
@@ -59,7 +60,7 @@ class KinematicController:
         lead = params.get('velocity_lead', {}) or {}
         self.lead_time = float(lead.get('time', 0.0))   # s: a P-D servo follows a ramp this far behind
         if not self.lead_time >= 0.0:
-            raise ValueError('velocity_lead time must be >= 0 s, not %r' % self.lead_time)
+            raise ConfigError('velocity_lead time must be >= 0 s, not %r' % self.lead_time)
         self.lead_swing_only = bool(lead.get('swing_only', True))
         self.q_cmd = None
         self.last_task = None

@@ -19,6 +19,7 @@ Parameters: the ``navigation`` section of the walking config.
 import math
 from dataclasses import dataclass
 
+from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, MotionModule, is_finite_number
 from op3_manager.modules.config_params import load_module_config
 from op3_manager.modules.planner import WalkGoal
@@ -32,6 +33,21 @@ ACTIVE = ('accepted', 'standing', 'walking', 'sitting')
 class Abort:
     """End the goal under way at once, failed, with ``reason`` (a fall: the fall guard sends it)."""
     reason: str
+
+
+@dataclass(frozen=True)
+class NavigationStatus:
+    """A snapshot of the navigator for the action servers (odom frame; m, rad)."""
+    goal_id: int
+    state: str                 # idle, accepted, standing, walking, sitting, succeeded, preempted, failed, aborted
+    reason: str
+    goal: tuple                # (x, y, yaw) of the goal, or None
+    steps_done: int
+    steps_remaining: int
+    distance_left: float       # m from the stance to the goal, or None
+    final: tuple               # (x, y, yaw) of the stance when the goal ended, or None
+    corrections: int
+    stance: tuple              # (x, y, yaw) of the feet's midpoint now, or None
 
 
 @dataclass
@@ -79,7 +95,7 @@ class NavigatorModule(MotionModule):
             return self._velocity_command(command)
         if isinstance(command, Abort):
             if self.state not in ACTIVE:
-                raise ValueError('no goal to abort')
+                raise CommandRefused('no goal to abort')
             walker = self._walker()
             if self.state == 'walking' and walker is not None:   # the steps of the walk cut short count
                 self.steps_before += walker.progress()[0]
@@ -88,24 +104,24 @@ class NavigatorModule(MotionModule):
             return 'navigation: goal %d aborted' % self.goal_id
         if command == 'cancel':
             if self.state not in ACTIVE:
-                raise ValueError('no goal to cancel')
+                raise CommandRefused('no goal to cancel')
             self._cancel = True
             return 'navigation: cancel requested (goal %d)' % self.goal_id
         if not isinstance(command, NavigationGoal):
-            raise ValueError('unknown navigation command %r (a NavigationGoal or cancel)' % (command,))
+            raise CommandRefused('unknown navigation command %r (a NavigationGoal or cancel)' % (command,))
         if self.state in ACTIVE:
-            raise ValueError('goal %d is still running; cancel it first' % self.goal_id)
+            raise CommandRefused('goal %d is still running; cancel it first' % self.goal_id)
         guard = self.peer(self.guard)
         if guard is not None and guard.fallen is not None:
-            raise ValueError('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
+            raise CommandRefused('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
         values = (command.x, command.y, command.yaw)
         if not all(is_finite_number(v) for v in values):
-            raise ValueError('the goal (%r, %r, %r) is not a finite pose' % values)
+            raise CommandRefused('the goal (%r, %r, %r) is not a finite pose' % values)
         if command.frame not in ('odom', 'stance'):
-            raise ValueError('goal frame %r: odom or stance' % command.frame)
+            raise CommandRefused('goal frame %r: odom or stance' % command.frame)
         walker = self._walker()
         if walker is None:
-            raise ValueError('no walking module %r' % self.names['walk'])
+            raise CommandRefused('no walking module %r' % self.names['walk'])
         x, y, yaw = (float(v) for v in values)
         if self._velocity is not None or walker.velocity is not None:
             self.publish_status(STATUS_INFO, 'navigation: a goal replaces the walk by velocity (%s)'
@@ -128,13 +144,13 @@ class NavigatorModule(MotionModule):
     def _velocity_command(self, command):
         guard = self.peer(self.guard)
         if guard is not None and guard.fallen is not None:
-            raise ValueError('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
+            raise CommandRefused('the robot has fallen (%s): reset it first (/op3/sim/reset)' % guard.fallen)
         values = (command.vx, command.vy, command.wz)
         if not all(is_finite_number(v) for v in values):
-            raise ValueError('velocity %r from %s is not finite' % (values, command.source))
+            raise CommandRefused('velocity %r from %s is not finite' % (values, command.source))
         walker = self._walker()
         if walker is None:
-            raise ValueError('no walking module %r' % self.names['walk'])
+            raise CommandRefused('no walking module %r' % self.names['walk'])
         if self.state in ACTIVE:
             if command.is_zero() and command.timeout:
                 return ''                # a zero velocity does not end a goal
@@ -185,7 +201,7 @@ class NavigatorModule(MotionModule):
             self._cancel = True
 
     def status(self):
-        """A snapshot for the action server: state, goal, progress, outcome (m, rad)."""
+        """A NavigationStatus for the action servers: state, goal, progress, outcome (m, rad)."""
         walker = self._walker()
         done, total = (0, 0)
         distance = stance = None
@@ -195,10 +211,8 @@ class NavigatorModule(MotionModule):
             if self.state == 'walking':
                 done, total = walker.progress()
             distance = math.hypot(self.goal[0] - stance[0], self.goal[1] - stance[1])
-        return {'goal_id': self.goal_id, 'state': self.state, 'reason': self.reason, 'goal': self.goal,
-                'steps_done': self.steps_before + done, 'steps_remaining': max(total - done, 0),
-                'distance_left': distance, 'final': self.final, 'corrections': self.corrections,
-                'stance': stance}
+        return NavigationStatus(self.goal_id, self.state, self.reason, self.goal, self.steps_before + done,
+                                max(total - done, 0), distance, self.final, self.corrections, stance)
 
     def command_result(self, target, command, ok, text):
         if target != self._awaiting:

@@ -14,12 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.errors import ConfigError, PlanningError  # noqa: F401  (PlanningError: the planner's refusals)
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.robot.kinematics import wrap_angle
-
-
-class PlanningError(ValueError):
-    """A goal the planner refuses; the message says why."""
 
 
 @dataclass
@@ -48,7 +45,7 @@ class StepLimits:
         values = {k: float(cfg[k]) for k in cls.__dataclass_fields__ if k != 'step_shape'}
         shape = str(cfg.get('step_shape', 'box'))
         if shape not in ('box', 'ellipsoid'):
-            raise ValueError("planner step_shape must be 'box' or 'ellipsoid', not %r" % shape)
+            raise ConfigError("planner step_shape must be 'box' or 'ellipsoid', not %r" % shape)
         return cls(step_shape=shape, **values)
 
 

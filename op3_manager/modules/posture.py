@@ -10,6 +10,7 @@ config/walking.yaml (``posture`` and ``kinematic_control``).
 """
 import numpy as np
 
+from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.kinematic_control import KinematicController
@@ -45,7 +46,7 @@ class CoMHeightMotion(MotionModule):
 
     def handle_command(self, command):
         if command != self.command:
-            raise ValueError('%s understands only %r' % (self.name, self.command))
+            raise CommandRefused('%s understands only %r' % (self.name, self.command))
         self._requested = True
         return '%s: %s in %.1f s' % (self.name, self.command, self.duration)
 

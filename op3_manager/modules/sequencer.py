@@ -6,6 +6,7 @@ t_start: ask stand_module to stand; t_stand: ask walking_module to start; t_walk
 sit_module to sit (once the walk has finished; a late walk delays the sit and says so);
 t_sit: the sequence is complete. Each transition is reported on /robotis/status.
 """
+from op3_manager.errors import ConfigError
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, MotionModule
 from op3_manager.modules.config_params import load_module_config
 
@@ -17,7 +18,7 @@ class SequencerModule(MotionModule):
         times = load_module_config(config, overrides)['sequencer']
         self.times = {k: float(times[k]) for k in ('t_start', 't_stand', 't_walk', 't_sit')}
         if not self.times['t_start'] <= self.times['t_stand'] <= self.times['t_walk'] <= self.times['t_sit']:
-            raise ValueError('sequencer times must be in order: %s' % self.times)
+            raise ConfigError('sequencer times must be in order: %s' % self.times)
         self.names = {'stand': stand, 'walk': walk, 'sit': sit}
         self.t = 0.0
         self.stage = 'wait'

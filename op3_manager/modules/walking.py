@@ -22,10 +22,11 @@ Odometry (``odometry``): the torso's odom pose from the leg chain of the foot on
 relative to the IMU's yaw when odom was fixed.
 """
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import (Footstep, GaitPlan, blend_angle, discounted_tails, gait_plan,
@@ -40,6 +41,17 @@ from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkPara
                                                velocity_steps)
 from op3_manager.robot.geometry import pose_matrix, yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
+
+
+@dataclass(frozen=True)
+class WalkingSample:
+    """One cycle of a walk, for the summary and the topics (odom frame; m, s)."""
+    t: float                   # s since the walk started
+    zmp_reference: np.ndarray  # (2,) the ZMP box's centre
+    zmp_command: np.ndarray    # (2,) the MPC's first ZMP
+    com_reference: np.ndarray  # (3,) the LIP's CoM
+    phase: str                 # 'ss' or 'ds'
+    step: int                  # the step the phase belongs to (-1: before the first, after the last)
 
 
 class WalkingModule(MotionModule):
@@ -79,7 +91,7 @@ class WalkingModule(MotionModule):
         self._start_requested = False
         self._stop_requested = False
         self._done_at = None
-        self.log = []             # per cycle: t, zmp ref, com ref, phase (for the summary and topics)
+        self.log = []             # a WalkingSample per cycle (for the summary and the topics)
 
     def initialize(self, control_cycle_ms, robot):
         super().initialize(control_cycle_ms, robot)
@@ -131,13 +143,13 @@ class WalkingModule(MotionModule):
             return self._velocity_command(command)
         if command == 'start':
             if self.plan is not None or self._start_requested:
-                raise ValueError('already walking')
+                raise CommandRefused('already walking')
             self._start_requested = True
             self._pending_plan = self._pending_velocity = None
             return 'walking: start'
         if command == 'stop':
             if self.plan is None and not self._start_requested:
-                raise ValueError('not walking')
+                raise CommandRefused('not walking')
             if self.plan is None:          # asked to start and to stop in the same cycle
                 self._start_requested = False
                 self._pending_plan = self._pending_velocity = None
@@ -145,7 +157,7 @@ class WalkingModule(MotionModule):
             self._stop_requested = True
             self.velocity = None
             return 'walking: stop after the current step'
-        raise ValueError('unknown walking command %r (start, stop)' % command)
+        raise CommandRefused('unknown walking command %r (start, stop)' % command)
 
     def is_running(self):
         return self.plan is not None or self._start_requested
@@ -159,7 +171,7 @@ class WalkingModule(MotionModule):
         """Start, steer or stop a walk by velocity (see the module's docstring)."""
         values = (command.vx, command.vy, command.wz)
         if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
-            raise ValueError('velocity %r is not finite' % (values,))
+            raise CommandRefused('velocity %r is not finite' % (values,))
         command, saturated = saturate(command, self.velocity_params)
         if saturated and not self._saturated:
             vx, vb, vy, wz = self.velocity_params.max_velocity()
@@ -176,11 +188,11 @@ class WalkingModule(MotionModule):
                     self._pending_velocity = command
                 return ''
             if self._start_requested:
-                raise ValueError('a walk is about to start')
+                raise CommandRefused('a walk is about to start')
             if stops:
                 return ''
             if self._last_q is None and self.estimate is None:
-                raise ValueError('the robot has not been seen yet (no odometry)')
+                raise CommandRefused('the robot has not been seen yet (no odometry)')
             self._pending_velocity, self._pending_plan = command, None
             self._start_requested = True
             self._velocity_age = 0.0
@@ -204,18 +216,19 @@ class WalkingModule(MotionModule):
 
     def _walk_to(self, goal):
         """Plan a walk to ``goal`` (a WalkGoal in odom) from the present stance; raises
-        ValueError with the planner's reason when it cannot."""
+        CommandRefused with the planner's reason when it cannot."""
         if self.plan is not None or self._start_requested:
-            raise ValueError('already walking')
+            raise CommandRefused('already walking')
         if self._last_q is None and self.estimate is None:
-            raise ValueError('walk_to: the robot has not been seen yet (no odometry)')
+            raise CommandRefused('walk_to: the robot has not been seen yet (no odometry)')
         left, right = self._stance(self._last_q)
         try:
             steps = plan_to_goal(left, right, (goal.x, goal.y, goal.yaw), self.limits)
         except PlanningError as exc:
-            raise ValueError('walk_to (%.3f, %.3f, %.1f deg): %s' % (goal.x, goal.y, math.degrees(goal.yaw), exc))
+            raise CommandRefused('walk_to (%.3f, %.3f, %.1f deg): %s'
+                                 % (goal.x, goal.y, math.degrees(goal.yaw), exc)) from exc
         if not steps:
-            raise ValueError('walk_to (%.3f, %.3f, %.1f deg): the feet are already there'
+            raise CommandRefused('walk_to (%.3f, %.3f, %.1f deg): the feet are already there'
                              % (goal.x, goal.y, math.degrees(goal.yaw)))
         self._pending_plan = gait_plan(left, right, steps, self.p)
         self._start_requested = True
@@ -512,7 +525,7 @@ class WalkingModule(MotionModule):
         if self.gyro_damping is not None and sensors and 'gyro_x' in sensors:
             self._damp(q, sensors)
         self._swing_arms()
-        self.log.append((self.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind, phase.step_index))
+        self.log.append(WalkingSample(self.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind, phase.step_index))
         if len(self.log) > 20000:
             del self.log[:10000]
         self._finish_if_done()

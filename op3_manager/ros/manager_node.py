@@ -275,7 +275,7 @@ class ManagerNode:
         walker = self.controller.modules.get(self.walker_name)
         if walker is None or walker.plan is None or not walker.log or self._world_from_odom is None:
             return
-        zmp = walker.log[-1][2]
+        zmp = walker.log[-1].zmp_command
         self.judge.record_zmp_command((self._world_from_odom @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:2])
 
     def _transform(self, stamp, parent, child, pose):
@@ -340,11 +340,12 @@ class ManagerNode:
         if truth['zmp'] is not None:
             self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
         if plan is not None and walker.log:
-            t, zmp_ref, zmp, com_ref, phase, step = walker.log[-1]
+            sample = walker.log[-1]
+            zmp_ref, zmp = sample.zmp_reference, sample.zmp_command
             self.truth_pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
             self.truth_pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
-            self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *com_ref))
-            self.truth_pub['phase'].publish(String('%s %d' % (phase, step)))
+            self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *sample.com_reference))
+            self.truth_pub['phase'].publish(String('%s %d' % (sample.phase, sample.step)))
 
     def restart_episode(self):
         """After a simulation reset (in the loop): the goal under way ends, the odometry and the

@@ -20,8 +20,9 @@ from geometry_msgs.msg import Pose, Pose2D, PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.msg import Odometry
 
+from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO
-from op3_manager.modules.navigator import ACTIVE, NavigationGoal
+from op3_manager.modules.navigator import ACTIVE, NavigationGoal, NavigationStatus
 from op3_manager.msg import WalkToAction, WalkToFeedback, WalkToResult
 from op3_manager.robot.kinematics import (inverse_transform, matrix_from_quaternion, quaternion_from_matrix,
                                           rotation_error, wrap_angle, yaw_of)
@@ -30,18 +31,18 @@ RELATIVE_FRAME = 'base_footprint'
 
 
 def navigation_goal(pose_stamped, odom_frame, sit_at_end=False):
-    """A NavigationGoal from a PoseStamped; raises ValueError with the reason it is refused."""
+    """A NavigationGoal from a PoseStamped; raises CommandRefused with the reason it is refused."""
     frame = pose_stamped.header.frame_id.lstrip('/') or odom_frame
     if frame not in (odom_frame, RELATIVE_FRAME):
-        raise ValueError('goal frame %r: goals are in %r (odometry) or %r (relative to the feet); '
+        raise CommandRefused('goal frame %r: goals are in %r (odometry) or %r (relative to the feet); '
                          'there is no localization to place other frames' % (frame, odom_frame, RELATIVE_FRAME))
     p, o = pose_stamped.pose.position, pose_stamped.pose.orientation
     values = [p.x, p.y, o.x, o.y, o.z, o.w]
     if not all(math.isfinite(v) for v in values):
-        raise ValueError('the goal pose has NaN or infinite values: %s' % values)
+        raise CommandRefused('the goal pose has NaN or infinite values: %s' % values)
     norm = math.sqrt(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2)
     if abs(norm - 1.0) > 1e-2:
-        raise ValueError('the goal orientation is not a unit quaternion (norm %.4f)' % norm)
+        raise CommandRefused('the goal orientation is not a unit quaternion (norm %.4f)' % norm)
     yaw = yaw_of(matrix_from_quaternion([o.x, o.y, o.z, o.w]))
     return NavigationGoal(float(p.x), float(p.y), yaw, 'odom' if frame == odom_frame else 'stance', bool(sit_at_end))
 
@@ -92,20 +93,20 @@ class WalkToChannel:
 
     @staticmethod
     def feedback(status, stance):
-        return WalkToFeedback(steps_done=status['steps_done'], steps_remaining=status['steps_remaining'],
-                              distance_left=(float('nan') if status['distance_left'] is None
-                                             else status['distance_left']),
-                              state=status['state'])
+        return WalkToFeedback(steps_done=status.steps_done, steps_remaining=status.steps_remaining,
+                              distance_left=(float('nan') if status.distance_left is None
+                                             else status.distance_left),
+                              state=status.state)
 
     @staticmethod
     def result(status, reason):
         result = WalkToResult(reason=reason)
         if status is not None:
-            result.success = status['state'] == 'succeeded'
-            result.steps = status['steps_done']
-            if status['final'] is not None:
-                x, y, yaw = status['final']
-                gx, gy, gyaw = status['goal']
+            result.success = status.state == 'succeeded'
+            result.steps = status.steps_done
+            if status.final is not None:
+                x, y, yaw = status.final
+                gx, gy, gyaw = status.goal
                 result.final_pose = Pose2D(x, y, yaw)
                 result.position_error = math.hypot(gx - x, gy - y)
                 result.yaw_error = wrap_angle(gyaw - yaw)
@@ -155,7 +156,7 @@ class ActionChannel:
         pose, sit = self.kind.target(handle.get_goal())
         try:
             goal = self.interface.goal_in_odom(pose, sit)
-        except ValueError as exc:
+        except CommandRefused as exc:
             # rejected from the loop, a cycle later, never inside actionlib's goal callback: a
             # SimpleActionClient notes its goal handle only after send_goal returns, and drops a
             # transition that arrives before that ("a goal handle that we're not tracking"), so an
@@ -180,7 +181,7 @@ class ActionChannel:
 
     def finish(self, handle, status, reason, preempted):
         result = self.kind.result(status, reason)
-        state = None if status is None else status['state']
+        state = None if status is None else status.state
         if state == 'succeeded':
             handle.set_succeeded(result, 'succeeded')
         elif preempted or state == 'preempted':
@@ -224,7 +225,7 @@ class NavigationInterface:
     # ----------------------------------------------------------------- goals in
     def goal_in_odom(self, pose_stamped, sit_at_end=False):
         """A NavigationGoal from a PoseStamped in odom, base_footprint, or any frame tf can transform
-        into odom at the goal's stamp (zero: the latest); raises ValueError with the reason."""
+        into odom at the goal's stamp (zero: the latest); raises CommandRefused with the reason."""
         frame = pose_stamped.header.frame_id.lstrip('/') or self.odom_frame
         if frame in (self.odom_frame, RELATIVE_FRAME):
             return navigation_goal(pose_stamped, self.odom_frame, sit_at_end)
@@ -233,7 +234,7 @@ class NavigationInterface:
                                                         rospy.Duration(self.transform_timeout))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
                 tf2_ros.TransformException) as exc:
-            raise ValueError('goal frame %r: tf cannot transform it into %r at the goal\'s stamp (%.3f s): %s'
+            raise CommandRefused('goal frame %r: tf cannot transform it into %r at the goal\'s stamp (%.3f s): %s'
                              % (frame, self.odom_frame, pose_stamped.header.stamp.to_sec(), exc))
         moved = PoseStamped()
         moved.header.frame_id = self.odom_frame
@@ -246,7 +247,7 @@ class NavigationInterface:
     def _on_goal_topic(self, msg):
         try:
             goal = self.goal_in_odom(msg)
-        except ValueError as exc:
+        except CommandRefused as exc:
             self.refuse('move_base_simple/goal: %s' % exc)
             return
         self.submit(GoalRequest(None, None, goal))
@@ -284,7 +285,7 @@ class NavigationInterface:
     def _status(self):
         navigator = self.node.controller.modules[self.navigator]
         status = self.node.manager.submit(navigator.status).wait(self.node.timeout)
-        return status if isinstance(status, dict) else None
+        return status if isinstance(status, NavigationStatus) else None
 
     def _run(self):
         while not rospy.is_shutdown():
@@ -307,33 +308,33 @@ class NavigationInterface:
         if not ok:
             return request.finish(None, reason)
         status = self._status()
-        goal_id = status['goal_id'] if status else None
+        goal_id = status.goal_id if status else None
         cancelled = False
         deadline = rospy.get_time() + self.timeout
         rate = rospy.Rate(1.0 / self.period)
         reason = ''
         while not rospy.is_shutdown():
             status = self._status()
-            if status is None or status['goal_id'] != goal_id:
+            if status is None or status.goal_id != goal_id:
                 reason = 'the navigator lost the goal'
                 break
-            if status['state'] not in ACTIVE:
+            if status.state not in ACTIVE:
                 break
             wanted = request.cancel_requested or request.preempted_by is not None
             if not cancelled and (wanted or rospy.get_time() > deadline):
                 cancelled = True
                 self._send('cancel')
             if request.handle is not None:
-                request.channel.publish_feedback(request.handle, status, status['stance'])
+                request.channel.publish_feedback(request.handle, status, status.stance)
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
                 break
         if request.preempted_by is not None:
-            why = (': ' + status['reason']) if status and status['reason'] else ''
+            why = (': ' + status.reason) if status and status.reason else ''
             reason = 'preempted by a newer goal (%s)%s' % (request.preempted_by, why)
             self.node.command(lambda: self.node.controller.report(STATUS_INFO, 'navigator', 'navigation: ' + reason))
-        request.finish(status, reason or (status['reason'] if status else 'failed'))
+        request.finish(status, reason or (status.reason if status else 'failed'))
 
     # ----------------------------------------------------------------- odometry
     def odometry(self, stamp, q, imu_quaternion):

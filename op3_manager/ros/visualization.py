@@ -80,7 +80,8 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
     if plan is not None:
         markers += footstep_boxes('planned', odom, stamp, [s.pose() for s in plan.steps], sole_size)
     if walker is not None and walker.plan is not None and walker.log:
-        _, zmp_ref, _, com_ref, _, _ = walker.log[-1]
+        sample = walker.log[-1]
+        zmp_ref, com_ref = sample.zmp_reference, sample.com_reference
         markers.append(sphere('zmp_ref', odom, stamp, list(zmp_ref) + [0.0]))
         markers.append(sphere('com_ref', odom, stamp, com_ref))
         phase = walker.plan.phase_at(walker.t)

@@ -1,10 +1,10 @@
 """The framework: controller cycle, ownership handshake, bad input, offsets, clocks (no ROS)."""
 import math
-import time
 
 import numpy as np
 import pytest
 
+from op3_manager.errors import CommandRefused, ConfigError
 from op3_manager.framework.clock import LockstepClock, RealTimeClock
 from op3_manager.framework.controller import DIRECT_MODE, MOTION_MODE, Controller
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
@@ -236,7 +236,7 @@ def test_base_module_reaches_the_init_pose(model):
     q, _ = hw.world.joint_states()
     assert np.abs(q - model.init_pose()).max() < math.radians(0.5)
     assert not base.is_running()
-    with pytest.raises(ValueError):
+    with pytest.raises(CommandRefused):
         base.handle_command('moonwalk')
 
 
@@ -245,16 +245,6 @@ def test_lockstep_clock_advances_exactly():
     times = [clock.wait().now for _ in range(1000)]
     assert times[-1] == pytest.approx(1000 * CYCLE, abs=1e-12)
     assert np.allclose(np.diff(times), CYCLE)
-
-
-def test_realtime_clock_overrun_resets_the_deadline():
-    clock = RealTimeClock(CYCLE, overrun_reset=0.003)
-    clock.wait()
-    time.sleep(0.03)  # a 30 ms stall: three and a bit cycles late
-    late = clock.wait()
-    assert late.overrun and late.skipped >= 2
-    after = clock.wait()  # the next deadline is now + 3 ms, then on the 8 ms grid again
-    assert not after.overrun
 
 
 class FakeTime:
@@ -280,6 +270,19 @@ def fake_clock(fake, **settings):
     values = dict(spin=0.001, overrun_threshold=0.0001, overrun_reset=0.003, min_period=0.0034)
     values.update(settings)
     return RealTimeClock(CYCLE, clock=fake.clock, sleep=fake.sleep, **values)
+
+
+def test_realtime_clock_overrun_resets_the_deadline():
+    """A 30 ms stall of the work (on a fake clock: the same on a loaded machine as on an idle one)
+    is an overrun that skips the cycles lost; the next deadline is 3 ms later, on time."""
+    fake = FakeTime()
+    clock = fake_clock(fake)
+    clock.wait()
+    fake.work(0.03)   # a 30 ms stall: three and a bit cycles late
+    late = clock.wait()
+    assert late.overrun and late.skipped >= 2
+    after = clock.wait()
+    assert not after.overrun
 
 
 def test_realtime_clock_a_late_wake_up_moves_the_grid_instead_of_shortening_the_next_period():
@@ -324,7 +327,7 @@ def test_realtime_clock_settings_come_from_the_config():
     settings = cfg.load_yaml('manager.yaml')['manager']['realtime_clock']
     clock = RealTimeClock.from_config(CYCLE, settings)
     assert clock.min_period == settings['min_period'] > 0.0
-    with pytest.raises(ValueError, match='min_period'):
+    with pytest.raises(ConfigError, match='min_period'):
         RealTimeClock.from_config(CYCLE, {k: v for k, v in settings.items() if k != 'min_period'})
 
 
@@ -446,3 +449,23 @@ def test_a_fall_takes_every_joint_at_once_at_low_gains_and_a_clear_gives_them_up
     ctl.process(_tilted(35.0))                         # and then it is guarded again
     hw.bus.cycle(CYCLE)
     assert set(ctl.owner.values()) == {'fall_guard'}
+
+
+def test_a_refusal_and_a_fault_in_a_command_are_told_apart(model):
+    """A module's CommandRefused is a refusal with its reason; anything else it raises while
+    handling a command (a numpy ValueError, a bug) is reported as the module's fault."""
+
+    class Picky(MotionModule):
+        def handle_command(self, command):
+            if command == 'no':
+                raise CommandRefused('not today')
+            return float('x')    # ValueError: a bug, not a refusal
+    picky = Picky('picky')
+    hw, ctl = make(model, [picky])
+    reports = []
+    ctl.report = lambda level, module, text: reports.append((level, module, text))
+    ok, reason = ctl.send_command('picky', 'no')
+    assert not ok and 'not today' in reason
+    ok, reason = ctl.send_command('picky', 'yes')
+    assert not ok and 'ValueError' in reason and 'fault of the module' in reason
+    assert [r[0] for r in reports] == [STATUS_ERROR, STATUS_ERROR]
