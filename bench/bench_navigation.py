@@ -72,8 +72,8 @@ def turning(goal_deg=90.0):
     return {'goal_deg': goal_deg, 'outcome': navigator.state, 'reason': navigator.reason,
             'mpc_both_axes': percentiles_us(mpc_times), 'walking_module_cycle': percentiles_us(walk_cycle),
             'robot_seconds': manager.now, 'wall_seconds': time.perf_counter() - wall,
-            'true_final_torso_yaw_deg': math.degrees(yaw_of(truth['torso_pose'])),
-            'fell': bool(truth['non_sole_contacts'])}
+            'true_final_torso_yaw_deg': math.degrees(yaw_of(truth.torso_pose)),
+            'fell': bool(truth.non_sole_contacts)}
 
 
 def _planar(pose):
@@ -105,8 +105,8 @@ def top_speed(vx, vy, wz, seconds=10.0):
         if first_step is None or manager.now < first_step + seconds:
             manager.submit(lambda: c.send_command('navigator', command))
         truth = step()
-        fell = fell or bool(truth['non_sole_contacts'])
-        pose = _planar(truth['torso_pose'])
+        fell = fell or bool(truth.non_sole_contacts)
+        pose = _planar(truth.torso_pose)
         if first_step is None and walker.plan is not None and walker.progress()[0] >= 1:
             first_step, start, last_yaw = manager.now, pose, pose[2]
         if first_step is not None:

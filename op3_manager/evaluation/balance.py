@@ -1,7 +1,7 @@
 """Judging a run on PyBullet's ground truth: falls, the measured ZMP against the support
 polygon, foot landings against the plan, the distance walked.
 
-Inputs are ground-truth snapshots (hardware/world.py: ground_truth; the ZMP is the cycle's: the
+Inputs are GroundTruth snapshots (hardware/ground_truth.py; the ZMP is the cycle's: the
 contact forces averaged over its physics substeps) in the world frame, with
 a label of what the robot was doing ('stand', 'standing', 'walk', 'sit', or anything else);
 the plan's footsteps are in the walk frame, placed in the world by the feet's true poses when
@@ -56,15 +56,15 @@ class BalanceJudge:
     def record(self, t, truth, label):
         """One cycle's ground truth while the robot does ``label``."""
         self.labels.add(label)
-        torso = truth['torso_pose']
+        torso = truth.torso_pose
         self.max_tilt = max(self.max_tilt, _tilt_deg(torso))
         if label in ('standing', 'walk'):
             self.min_height_standing = min(self.min_height_standing, torso[2, 3])
-        self.non_sole_contacts.update(truth['non_sole_contacts'])
-        soles = truth['sole_poses']
+        self.non_sole_contacts.update(truth.non_sole_contacts)
+        soles = truth.sole_poses
         contact = []
         for side in ('left', 'right'):
-            force = truth['feet'][side]['normal_force']
+            force = truth.feet[side].normal_force
             if self.in_contact[side] and force < self.p['contact_off']:
                 self.in_contact[side] = False
                 self.peak_height[side] = soles[side][2, 3]
@@ -83,7 +83,7 @@ class BalanceJudge:
                 self.max_sole_tilt[label] = max(self.max_sole_tilt.get(label, 0.0), _tilt_deg(soles[side]))
             # the ZMP is the cycle's (the ground's push averaged over its substeps): its support
             # polygon holds every sole that carried weight during the cycle
-            if truth.get('cycle_foot_force', {}).get(side, force) > self.p['contact_off']:
+            if truth.feet[side].cycle_normal_force > self.p['contact_off']:
                 contact.append(soles[side])
         if label == 'walk' and self.walk_start is None:
             self.walk_start = walk_frame_in_world(soles['left'], soles['right'])
@@ -91,7 +91,7 @@ class BalanceJudge:
         if label == 'walk':
             self.last_walk_middle = 0.5 * (soles['left'][:2, 3] + soles['right'][:2, 3])
         self.samples += 1
-        zmp = truth['zmp']
+        zmp = truth.zmp
         self._last_zmp = zmp if label == 'walk' else None
         if zmp is None or not contact:
             distance = np.inf

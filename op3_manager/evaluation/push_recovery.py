@@ -50,7 +50,7 @@ class TrialResult:
 
 
 def _world_stance(truth):
-    soles = truth['sole_poses']
+    soles = truth.sole_poses
     left, right = soles['left'], soles['right']
     yaw = math.atan2(math.sin(yaw_of(left)) + math.sin(yaw_of(right)), math.cos(yaw_of(left)) + math.cos(yaw_of(right)))
     return np.array([0.5 * (left[0, 3] + right[0, 3]), 0.5 * (left[1, 3] + right[1, 3]), yaw])
@@ -80,8 +80,8 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         if manager.imu is not None:
             walker.odometry(q, manager.imu['orientation'])
         truth = world.ground_truth()
-        max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth['torso_pose'][2, 2])))))
-        touched.update(truth['non_sole_contacts'])
+        max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth.torso_pose[2, 2])))))
+        touched.update(truth.non_sole_contacts)
         return truth
 
     def push():

@@ -47,8 +47,8 @@ def standing_zmp_noise(stand_until=12.0, window=3.0, leg_gains=None):
         while manager.now < stand_until + window:
             manager.step()
             truth = hardware.world.ground_truth()
-            rows.append(np.concatenate([truth['zmp'], truth['zmp_last_substep'], truth['com'][:2],
-                                        [np.linalg.norm(truth['torso_twist'][1])]]))
+            rows.append(np.concatenate([truth.zmp, truth.zmp_last_substep, truth.com[:2],
+                                        [np.linalg.norm(truth.torso_twist[1])]]))
     finally:
         manager.close()
         hardware.close()

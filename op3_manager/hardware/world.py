@@ -13,6 +13,7 @@ import pybullet
 
 from op3_manager import config as cfg
 from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Disturbances
+from op3_manager.hardware.ground_truth import FootTruth, GroundTruth
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
@@ -321,8 +322,8 @@ class PyBulletWorld(JointBackend):
         return sorted({name for name in names if name not in feet})
 
     def ground_truth(self):
-        """One cycle's ground truth (world frame, SI units). The links' poses come from one
-        forward-kinematics query of all links."""
+        """One cycle's GroundTruth (ground_truth.py; world frame, SI units). The links' poses come
+        from one forward-kinematics query of all links."""
         names, points, normal, forces = self._ground_contacts()
         client = self.client
         pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
@@ -332,19 +333,12 @@ class PyBulletWorld(JointBackend):
             state = states[self.link_index[link]]
             soles[side] = _pose(state[4], state[5])
         com = self._masses @ np.array([pos] + [s[0] for s in states]) / self._masses.sum()
-        return {
-            'time': self.time,
-            'torso_pose': _pose(pos, orn) @ self._base_from_inertial,
-            'torso_twist': self.torso_twist(),
-            'sole_poses': {side: soles[side] for side in ('left', 'right')},
-            'feet': self._foot_wrenches(names, points, normal, forces),
-            'zmp': self.cycle_zmp(),
-            'zmp_last_substep': self._zmp(points, normal),
-            'cycle_foot_force': dict(self._cycle_foot_force),
-            'non_sole_contacts': self._non_sole(names),
-            'normal_force': float(normal.sum()),
-            'com': com,
-        }
+        wrenches = self._foot_wrenches(names, points, normal, forces)
+        feet = {side: FootTruth(w['force'], w['normal_force'], w['cop'], float(self._cycle_foot_force[side]))
+                for side, w in wrenches.items()}
+        return GroundTruth(self.time, _pose(pos, orn) @ self._base_from_inertial, self.torso_twist(),
+                           {side: soles[side] for side in ('left', 'right')}, feet, self.cycle_zmp(),
+                           self._zmp(points, normal), self._non_sole(names), float(normal.sum()), com)
 
     def apply_body_wrench(self, link, reference_frame, point, force, torque, delay, duration):
         """Queue a wrench on ``link`` (see disturbances.py) from ``delay`` s after this world's

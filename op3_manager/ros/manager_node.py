@@ -301,7 +301,7 @@ class ManagerNode:
         if odom_pose is not None:
             transforms.append(self._transform(stamp, odom, self.frame_id, odom_pose))
         if truth is not None:
-            pose = truth['torso_pose']
+            pose = truth.torso_pose
             if odom_pose is not None:
                 self._world_from_odom = pose @ inverse_transform(odom_pose)
             transforms.append(self._transform(stamp, world, self.frame_id, pose) if odom_pose is None else
@@ -314,8 +314,8 @@ class ManagerNode:
         plan and the references)."""
         world = self.ros_cfg['world_frame_id']
         odom = self.ros_cfg['odom_frame_id']
-        pose = truth['torso_pose']
-        self.truth_pub['com'].publish(point_msg(stamp, world, *truth['com']))
+        pose = truth.torso_pose
+        self.truth_pub['com'].publish(point_msg(stamp, world, *truth.com))
         self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
         walker = self.controller.modules.get(self.walker_name)
         plan = None if walker is None else walker.plan
@@ -335,10 +335,10 @@ class ManagerNode:
         msg.pose.position = Point(*pose[:3, 3])
         msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
         self.truth_pub['torso'].publish(msg)
-        soles = [truth['sole_poses']['left'], truth['sole_poses']['right']]
+        soles = [truth.sole_poses['left'], truth.sole_poses['right']]
         self.truth_pub['soles'].publish(pose_array(world, stamp, soles))
-        if truth['zmp'] is not None:
-            self.truth_pub['zmp'].publish(point_msg(stamp, world, truth['zmp'][0], truth['zmp'][1], 0.0))
+        if truth.zmp is not None:
+            self.truth_pub['zmp'].publish(point_msg(stamp, world, truth.zmp[0], truth.zmp[1], 0.0))
         if plan is not None and walker.log:
             sample = walker.log[-1]
             zmp_ref, zmp = sample.zmp_reference, sample.zmp_command

@@ -65,11 +65,11 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
     """The MarkerArray of one instant."""
     markers = []
     if truth is not None:
-        markers.append(sphere('com', world, stamp, truth['com']))
-        if truth['zmp'] is not None:
-            markers.append(sphere('zmp', world, stamp, list(truth['zmp']) + [0.0]))
-        contact = [truth['sole_poses'][s] for s in ('left', 'right')
-                   if truth['feet'][s]['normal_force'] > contact_force]
+        markers.append(sphere('com', world, stamp, truth.com))
+        if truth.zmp is not None:
+            markers.append(sphere('zmp', world, stamp, list(truth.zmp) + [0.0]))
+        contact = [truth.sole_poses[s] for s in ('left', 'right')
+                   if truth.feet[s].normal_force > contact_force]
         if contact:
             hull = support_polygon(contact, sole_size)
             line = _marker('support', 0, Marker.LINE_STRIP, world, stamp, COLORS['support'], (0.005, 0.0, 0.0))

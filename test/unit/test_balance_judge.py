@@ -4,6 +4,7 @@ import pytest
 
 from op3_manager import config as cfg
 from op3_manager.evaluation.balance import BalanceJudge
+from op3_manager.hardware.ground_truth import FootTruth, GroundTruth
 
 SOLE = (0.127, 0.080)
 
@@ -19,9 +20,10 @@ def pose(x, y, tilt=0.0, z=0.0):
 def snapshot(left, right, f_left, f_right, zmp, torso_z=0.23, tilt=0.0, others=()):
     torso = pose(0.0, 0.0, tilt)
     torso[2, 3] = torso_z
-    return {'torso_pose': torso, 'sole_poses': {'left': left, 'right': right},
-            'feet': {'left': {'normal_force': f_left}, 'right': {'normal_force': f_right}},
-            'zmp': None if zmp is None else np.array(zmp), 'non_sole_contacts': list(others)}
+    feet = {side: FootTruth(np.array([0.0, 0.0, force]), force, None, force)
+            for side, force in (('left', f_left), ('right', f_right))}
+    return GroundTruth(0.0, torso, (np.zeros(3), np.zeros(3)), {'left': left, 'right': right}, feet,
+                       None if zmp is None else np.array(zmp), None, list(others), f_left + f_right, np.zeros(3))
 
 
 @pytest.fixture
