@@ -14,12 +14,14 @@ from common import percentiles_us, write_result
 from op3_manager import config as cfg
 from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
+from op3_manager.modules.walking_params import WalkingParams
 
 DELTA = 0.008
 
 
 def problems(walk):
-    plan = straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475), walk)
+    plan = straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475),
+                         WalkingParams.from_config(walk))
     lip = LipModel(walk['lip_height'], walk['gravity'], DELTA)
     n = walk['horizon']
     samples = sampled_zmp_reference(plan, DELTA, n + 1)

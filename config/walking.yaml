@@ -8,6 +8,7 @@ kinematic_control:
   deflection_compensation:
     enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see docs/walking.md, "Landing accuracy")
     stiffness: 37.74         # N.m/rad of the legs' P loop: P 1600 -> (1600/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
+    gravity: 9.81            # m/s^2 of the weight the legs carry
     joints: [hip_roll, hip_pitch, knee, ank_pitch, ank_roll]
     acceleration: true       # the ground's push is m (g + a), a the LIP's CoM acceleration (not the weight alone)
     centre_of_pressure: true # in single support it pushes at the MPC's ZMP (not at the sole's centre)

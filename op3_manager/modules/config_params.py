@@ -1,6 +1,9 @@
 """Module parameters from a YAML file of config/ (plus overrides), so that a module entry of
 the manager's config can say ``params: {config: walking.yaml}``."""
+import dataclasses
+
 from op3_manager import config as cfg
+from op3_manager.errors import ConfigError
 
 
 def load_module_config(config, overrides=None):
@@ -15,3 +18,22 @@ def apply_servo_gains(result, gains, joints=None):
         state.position_p_gain = int(gains['p'])
         state.position_i_gain = int(gains['i'])
         state.position_d_gain = int(gains['d'])
+
+
+def strict_values(cls, section, where):
+    """The keyword arguments of the dataclass ``cls`` from a config mapping, every field present
+    and no other key; raises ConfigError naming ``where`` (file and section) and the keys."""
+    names = [f.name for f in dataclasses.fields(cls)]
+    check_keys(section, names, where)
+    return {n: section[n] for n in names}
+
+
+def check_keys(section, names, where):
+    """Raise ConfigError naming ``where`` unless the mapping has exactly the keys ``names``."""
+    if not isinstance(section, dict):
+        raise ConfigError('%s: a mapping is needed, not %r' % (where, section))
+    missing = [n for n in names if n not in section]
+    unknown = sorted(k for k in section if k not in names)
+    if missing or unknown:
+        raise ConfigError('%s:%s%s' % (where, ' missing %s' % ', '.join(missing) if missing else '',
+                                       ' unknown %s' % ', '.join(unknown) if unknown else ''))

@@ -14,7 +14,7 @@ Parameters: the ``fall_guard`` section of the walking config; navigator: its mod
 import math
 
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, DynamixelState, MotionModule
-from op3_manager.modules.config_params import apply_servo_gains, load_module_config
+from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config
 from op3_manager.modules.navigator import Abort
 
 
@@ -34,6 +34,7 @@ class FallGuardModule(MotionModule):
     def __init__(self, name, config='walking.yaml', overrides=None, navigator='navigator'):
         super().__init__(name)
         p = load_module_config(config, overrides)['fall_guard']
+        check_keys(p, ('tilt_deg', 'safe_gains', 'settle_time'), 'config/%s fall_guard' % config)
         self.tilt_limit = math.radians(float(p['tilt_deg']))
         self.safe_gains = dict(p['safe_gains'])
         self.settle_time = float(p['settle_time'])

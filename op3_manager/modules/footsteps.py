@@ -259,13 +259,13 @@ def blend_angle(a, b, s):
 
 
 def gait_plan(left, right, steps, params):
-    """A GaitPlan of the given landing footsteps with the timing of ``params`` (the walking
-    section); the first support is the foot that does not take the first step."""
-    first_support = params.get('first_support', 'right')
+    """A GaitPlan of the given landing footsteps with the timing of ``params`` (WalkingParams);
+    the first support is the foot that does not take the first step."""
+    first_support = params.first_support
     if steps:
         first_support = 'right' if steps[0].side == 'left' else 'left'
-    return GaitPlan(left, right, list(steps), first_support, float(params['t_ss']), float(params['t_ds']),
-                    float(params.get('t_initial_ds', params['t_ds'])), float(params.get('t_final_ds', params['t_ds'])))
+    return GaitPlan(left, right, list(steps), first_support, params.t_ss, params.t_ds, params.t_initial_ds,
+                    params.t_final_ds)
 
 
 def straight_plan(left, right, params):
@@ -273,13 +273,13 @@ def straight_plan(left, right, params):
     advancing steps of stride L_x = v_x (T_ss + T_ds) each landing that far ahead of the support
     foot, and one closing step that brings the feet side by side; first support ``first_support``.
     Lateral positions: each foot keeps its own initial lateral offset."""
-    t_ss, t_ds = float(params['t_ss']), float(params['t_ds'])
-    stride = float(params['v_x']) * (t_ss + t_ds)
+    t_ss, t_ds = params.t_ss, params.t_ds
+    stride = params.v_x * (t_ss + t_ds)
     feet = {'left': left, 'right': right}
-    support = params.get('first_support', 'right')
+    support = params.first_support
     steps = []
-    n_place, n_forward = int(params['steps_in_place']), int(params['steps_forward'])
-    kinds = ['place'] * n_place + ['forward'] * n_forward + (['close'] if params.get('closing_step', True) else [])
+    n_place, n_forward = params.steps_in_place, params.steps_forward
+    kinds = ['place'] * n_place + ['forward'] * n_forward + (['close'] if params.closing_step else [])
     for kind in kinds:
         swing = 'right' if support == 'left' else 'left'
         base = feet[support]
@@ -294,5 +294,4 @@ def straight_plan(left, right, params):
         steps.append(target)
         feet[swing] = target
         support = swing
-    return GaitPlan(left, right, steps, params.get('first_support', 'right'), t_ss, t_ds,
-                    float(params.get('t_initial_ds', t_ds)), float(params.get('t_final_ds', t_ds)))
+    return GaitPlan(left, right, steps, params.first_support, t_ss, t_ds, params.t_initial_ds, params.t_final_ds)

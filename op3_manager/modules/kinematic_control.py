@@ -19,6 +19,7 @@ radians, seconds.
 import numpy as np
 
 from op3_manager.errors import ConfigError
+from op3_manager.modules.config_params import check_keys
 from op3_manager.robot.dls import dls_step
 from op3_manager.robot.geometry import yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
@@ -37,31 +38,38 @@ class KinematicController:
         self.leg_index = np.array([model.joint_index[n] for n in model.leg_joints])
         self.lower = model.lower_limits(model.leg_joints)
         self.upper = model.upper_limits(model.leg_joints)
+        where = 'config/walking.yaml kinematic_control'
+        check_keys(params, ('sigma', 'gains', 'integrate_from', 'task_error_from', 'max_joint_rate',
+                            'deflection_compensation', 'velocity_lead'), where)
         gains = params['gains']
+        check_keys(gains, ('com', 'torso', 'swing_position', 'swing_orientation'), where + '.gains')
         self.gains = np.concatenate([np.full(3, float(gains[key]))
                                      for key in ('com', 'torso', 'swing_position', 'swing_orientation')])
         self.sigma = float(params['sigma'])
-        self.base = params.get('integrate_from', 'measured')
+        self.base = params['integrate_from']
         if self.base not in ('measured', 'commanded'):
-            raise ConfigError('integrate_from must be measured or commanded, not %r' % self.base)
-        self.feedback = params.get('task_error_from', 'measured')
+            raise ConfigError('%s.integrate_from must be measured or commanded, not %r' % (where, self.base))
+        self.feedback = params['task_error_from']
         if self.feedback not in ('measured', 'commanded'):
-            raise ConfigError('task_error_from must be measured or commanded, not %r' % self.feedback)
-        self.max_rate = float(params.get('max_joint_rate', self.model.joints[0].velocity))
-        comp = params.get('deflection_compensation', {}) or {}
-        self.compensate = bool(comp.get('enabled', False))
-        self.stiffness = float(comp.get('stiffness', 18.87))   # N.m/rad of the servo's P loop
-        self.gravity = float(comp.get('gravity', 9.81))
-        joints = comp.get('joints', ['hip_pitch', 'knee', 'ank_pitch'])
-        self.compensate_swing = bool(comp.get('swing_leg', True))
-        self.use_acceleration = bool(comp.get('acceleration', False))  # the ground's push m a besides the weight
-        self.use_cop = bool(comp.get('centre_of_pressure', False))     # single support: the push at the ZMP
+            raise ConfigError('%s.task_error_from must be measured or commanded, not %r' % (where, self.feedback))
+        self.max_rate = float(params['max_joint_rate'])
+        comp = params['deflection_compensation']
+        check_keys(comp, ('enabled', 'stiffness', 'gravity', 'joints', 'acceleration', 'centre_of_pressure',
+                          'swing_leg'), where + '.deflection_compensation')
+        self.compensate = bool(comp['enabled'])
+        self.stiffness = float(comp['stiffness'])   # N.m/rad of the servo's P loop
+        self.gravity = float(comp['gravity'])
+        joints = comp['joints']
+        self.compensate_swing = bool(comp['swing_leg'])
+        self.use_acceleration = bool(comp['acceleration'])  # the ground's push m a besides the weight
+        self.use_cop = bool(comp['centre_of_pressure'])     # single support: the push at the ZMP
         self.compensated = np.array([any(n.endswith(j) for j in joints) for n in model.leg_joints], dtype=float)
-        lead = params.get('velocity_lead', {}) or {}
-        self.lead_time = float(lead.get('time', 0.0))   # s: a P-D servo follows a ramp this far behind
+        lead = params['velocity_lead']
+        check_keys(lead, ('time', 'swing_only'), where + '.velocity_lead')
+        self.lead_time = float(lead['time'])   # s: a P-D servo follows a ramp this far behind
         if not self.lead_time >= 0.0:
-            raise ConfigError('velocity_lead time must be >= 0 s, not %r' % self.lead_time)
-        self.lead_swing_only = bool(lead.get('swing_only', True))
+            raise ConfigError('%s.velocity_lead.time must be >= 0 s, not %r' % (where, self.lead_time))
+        self.lead_swing_only = bool(lead['swing_only'])
         self.q_cmd = None
         self.last_task = None
         self.last_error = np.zeros(12)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_ERROR, STATUS_INFO, MotionModule, is_finite_number
-from op3_manager.modules.config_params import load_module_config
+from op3_manager.modules.config_params import check_keys, load_module_config
 from op3_manager.modules.planner import WalkGoal
 from op3_manager.modules.velocity_walk import VelocityCommand
 from op3_manager.robot.kinematics import wrap_angle
@@ -65,6 +65,7 @@ class NavigatorModule(MotionModule):
         super().__init__(name)
         config_values = load_module_config(config, overrides)
         p = config_values['navigation']
+        check_keys(p, ('position_tolerance', 'yaw_tolerance_deg', 'max_corrections'), 'config/%s navigation' % config)
         self.position_tolerance = float(p['position_tolerance'])
         self.yaw_tolerance = math.radians(float(p['yaw_tolerance_deg']))
         self.max_corrections = int(p['max_corrections'])

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from op3_manager.errors import ConfigError, PlanningError  # noqa: F401  (PlanningError: the planner's refusals)
+from op3_manager.modules.config_params import check_keys
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.robot.kinematics import wrap_angle
 
@@ -38,12 +39,13 @@ class StepLimits:
     min_spacing: float    # m, never closer than this (sole centre to sole centre, sideways)
     max_distance: float   # m, the farthest goal accepted
     no_go_margin: float   # m: a goal whose feet would land this close to... the current feet, other than at 0
-    step_shape: str = 'box'  # 'box': each motion to its own limit at once; 'ellipsoid': combined steps scaled down
+    step_shape: str       # 'box': each motion to its own limit at once; 'ellipsoid': combined steps scaled down
 
     @classmethod
-    def from_config(cls, cfg):
+    def from_config(cls, cfg, where='config/walking.yaml planner'):
+        check_keys(cfg, tuple(cls.__dataclass_fields__), where)
         values = {k: float(cfg[k]) for k in cls.__dataclass_fields__ if k != 'step_shape'}
-        shape = str(cfg.get('step_shape', 'box'))
+        shape = str(cfg['step_shape'])
         if shape not in ('box', 'ellipsoid'):
             raise ConfigError("planner step_shape must be 'box' or 'ellipsoid', not %r" % shape)
         return cls(step_shape=shape, **values)

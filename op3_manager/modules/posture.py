@@ -12,7 +12,7 @@ import numpy as np
 
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
-from op3_manager.modules.config_params import apply_servo_gains, load_module_config
+from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config
 from op3_manager.modules.kinematic_control import KinematicController
 from op3_manager.modules.trajectory import cubic_blend
 from op3_manager.robot.kinematics import Kinematics, rotation_error, skew
@@ -116,10 +116,10 @@ class CoMHeightMotion(MotionModule):
 def _posture_params(config, overrides, which):
     c = load_module_config(config, overrides)
     p = c['posture']
+    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset'), 'config/%s posture' % config)
     return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'],
-                kinematic_control=c['kinematic_control'],
-                com_x_offset=p.get('com_x_offset', 0.0), settle_time=p.get('settle_time', 0.5),
-                servo_gains=c.get('servo_gains'))
+                kinematic_control=c['kinematic_control'], com_x_offset=p['com_x_offset'], settle_time=p['settle_time'],
+                servo_gains=c['servo_gains'])
 
 
 class StandModule(CoMHeightMotion):

@@ -21,6 +21,7 @@ Parameters: the ``velocity_walking`` section of the walking config.
 import math
 from dataclasses import dataclass, replace
 
+from op3_manager.modules.config_params import check_keys
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.modules.planner import StepLimits, limited_step
 from op3_manager.robot.kinematics import wrap_angle
@@ -67,6 +68,11 @@ class VelocityWalkParams:
     def from_config(cls, section, planner_section):
         """From the ``velocity_walking`` section and the planner's (spacing, shape); every key
         of the section is required."""
+        where = 'config/walking.yaml velocity_walking'
+        check_keys(section, tuple(cls.__dataclass_fields__), where)
+        check_keys(section['limits'], ('forward', 'backward', 'sideways', 'turn'), where + '.limits')
+        check_keys(section['heading_hold'], ('p', 'i'), where + '.heading_hold')
+        check_keys(section['stride_feedback'], ('min_step', 'max_gain', 'filter'), where + '.stride_feedback')
         limits = dict(planner_section)
         limits.update(section['limits'])
         gains = {name: {k: float(v) for k, v in section[name].items()} for name in ('heading_hold', 'stride_feedback')}

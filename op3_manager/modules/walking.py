@@ -39,6 +39,7 @@ from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
                                                velocity_steps)
+from op3_manager.modules.walking_params import WalkingParams
 from op3_manager.robot.geometry import pose_matrix, yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
 
@@ -60,7 +61,7 @@ class WalkingModule(MotionModule):
     def __init__(self, name, config='walking.yaml', overrides=None):
         super().__init__(name)
         c = load_module_config(config, overrides)
-        self.p = dict(c['walking'])
+        self.p = WalkingParams.from_config(c['walking'])
         self.kc_params = c['kinematic_control']
         self.servo_gains = c.get('servo_gains')
         self.limits = StepLimits.from_config(c['planner'])
@@ -101,14 +102,13 @@ class WalkingModule(MotionModule):
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
         p = self.p
-        self.lip = LipModel(float(p['lip_height']), float(p['gravity']), self.control_cycle)
-        self.horizon = int(p['horizon'])
-        self.mpc = [AxisMpc(self.lip, self.horizon, float(p['beta']), max_iter=int(p.get('mpc_max_iter', 200)),
-                            max_iter_inner=int(p.get('mpc_max_iter_inner', 50))) for _ in range(2)]
-        self.box = np.asarray(p['zmp_box'], dtype=float)
+        self.lip = LipModel(p.lip_height, p.gravity, self.control_cycle)
+        self.horizon = p.horizon
+        self.mpc = [AxisMpc(self.lip, self.horizon, p.beta, max_iter=p.mpc_max_iter,
+                            max_iter_inner=p.mpc_max_iter_inner) for _ in range(2)]
+        self.box = np.asarray(p.zmp_box, dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
-        gyro = p['gyro_damping']
-        self.gyro_damping = GyroDamping(self.kin, gyro['gains']) if gyro['enabled'] else None
+        self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
         self._imu_in_body = None
 
     def on_module_disable(self):
@@ -343,12 +343,12 @@ class WalkingModule(MotionModule):
         com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
         self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
         self.last_zmp = np.array([com[0], com[1]])
-        self.com_height = float(self.p['lip_height'])
+        self.com_height = self.p.lip_height
         self.t = 0.0
         self.cycle = 0
         self.unsolved = 0
-        self.estimator = CoMEstimator(self.lip.eta, self.control_cycle, float(self.p['measured_velocity_filter']),
-                                      float(self.p['bias_time_constant']))
+        self.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
+                                      self.p.bias_time_constant)
         self._sample_plan(0)
         self._replanned_phase = 0
         self.touchdown = None
@@ -389,7 +389,7 @@ class WalkingModule(MotionModule):
     def _velocity_plan(self, left, right, command):
         """A walk by velocity from the feet ``left``, ``right`` (Footsteps, odom)."""
         vp = self.velocity_params
-        default = 'left' if self.p.get('first_support', 'right') == 'right' else 'right'
+        default = 'left' if self.p.first_support == 'right' else 'right'
         swing = first_swing(command, default)
         steps = velocity_steps({'left': left, 'right': right}, swing, command, vp.period, vp.limits,
                                self._steps_ahead(vp.period))
@@ -501,7 +501,7 @@ class WalkingModule(MotionModule):
         self.t = self.cycle * self.control_cycle
         if self.velocity is not None:
             self._follow_velocity()
-        if self.p['mpc_state'] in ('measured', 'estimated'):
+        if self.p.mpc_state in ('measured', 'estimated'):
             self._estimate(q, sensors)
             self._measured_state()
         zmp, zmp_ref = self._mpc()
@@ -544,7 +544,7 @@ class WalkingModule(MotionModule):
         MPC's prediction for this cycle when the estimate is used bias-corrected."""
         root, _ = self._root(self.plan.phase_at(self.t))
         com = measured_com(self.kin.support_task(q, root.side), self.feet[root.side], _imu_quaternion(sensors))
-        corrected = self.p['mpc_state'] == 'estimated'
+        corrected = self.p.mpc_state == 'estimated'
         predicted = np.array([self.state[0][0], self.state[1][0]])
         self._estimated = self.estimator.update(com[:2], predicted if corrected else None)
 
@@ -553,7 +553,7 @@ class WalkingModule(MotionModule):
         bias with ``estimated``). ``measured_gain`` in [0, 1] blends it into the MPC's own
         prediction (1: the estimate replaces it)."""
         position, velocity = self._estimated
-        gain = float(self.p['measured_gain'])
+        gain = self.p.measured_gain
         for axis in range(2):
             measured = np.array([position[axis], velocity[axis]])
             self.state[axis] = self.state[axis] + gain * (measured - self.state[axis])
@@ -574,12 +574,12 @@ class WalkingModule(MotionModule):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
         if phase.kind == 'ss':
             self.touchdown = None
-            pos, vel = swing_pose(phase.swing_from, phase.swing_to, float(self.p['swing_height']),
-                                  self.t - phase.start, phase.duration, float(self.p.get('swing_lead', 0.0)))
+            pos, vel = swing_pose(phase.swing_from, phase.swing_to, self.p.swing_height,
+                                  self.t - phase.start, phase.duration, self.p.swing_lead)
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
         root, previous = self._root(phase)
         first_cycle = self.touchdown is None or self.touchdown[0] is not phase
-        since = self.t - phase.start - float(self.p['landing_measure_at']) * phase.duration
+        since = self.t - phase.start - self.p.landing_measure_at * phase.duration
         if previous is not None and (first_cycle or -1e-9 <= since < self.control_cycle - 1e-9):
             # odometry measures the landed sole at touch-down and again once both soles are
             # down and loaded (at touch-down the sole still moves; late in the double support the
@@ -588,7 +588,7 @@ class WalkingModule(MotionModule):
         if first_cycle:
             if previous is not None:
                 landed = previous.swing_to
-                if self.p.get('footstep_feedback', 'planned') == 'measured':
+                if self.p.footstep_feedback == 'measured':
                     self.feet = {side: pose.copy() for side, pose in self.estimate.items()}
                 else:
                     self.feet[landed.side] = landed.pose()
@@ -619,14 +619,14 @@ class WalkingModule(MotionModule):
         return out
 
     def _swing_arms(self):
-        p = self.p['arm_swing']
+        p = self.p.arm_swing
         period = 2.0 * (self.plan.t_ss + self.plan.t_ds)
         t_walk = self.t - self.plan.phases[0].end
         t_end = self.plan.duration - self.plan.t_final_ds - self.plan.phases[0].end
         ramp = max(0.0, min(1.0, t_walk / self.plan.t_ss, (t_end - t_walk) / self.plan.t_ss))
         sign = 1.0 if self.plan.first_support == 'right' else -1.0  # left leg forward first: right arm forward
-        swing = sign * float(p['amplitude']) * ramp * math.sin(2.0 * math.pi * max(t_walk, 0.0) / period)
-        offset = float(p['offset']) * min(1.0, max(0.0, self.t / self.plan.phases[0].duration))
+        swing = sign * p.amplitude * ramp * math.sin(2.0 * math.pi * max(t_walk, 0.0) / period)
+        offset = p.offset * min(1.0, max(0.0, self.t / self.plan.phases[0].duration))
         # shoulder pitch: + is forward for the right arm, backward for the left (mirrored axes)
         self.result['r_sho_pitch'].goal_position = self.arm_home['r_sho_pitch'] + offset + swing
         self.result['l_sho_pitch'].goal_position = self.arm_home['l_sho_pitch'] - offset + swing
@@ -636,7 +636,7 @@ class WalkingModule(MotionModule):
             return
         if self._done_at is None:
             self._done_at = self.t
-        if self.t - self._done_at >= float(self.p['settle_time']):
+        if self.t - self._done_at >= self.p.settle_time:
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
             self.plan = None

@@ -87,7 +87,7 @@ def walk_markers(stamp, truth, walker, sole_size, landed_world, contact_force, w
         phase = walker.plan.phase_at(walker.t)
         if phase.kind == 'ss':
             line = _marker('swing', 0, Marker.LINE_STRIP, odom, stamp, COLORS['swing'], (0.002, 0.0, 0.0))
-            height, lead = float(walker.p['swing_height']), float(walker.p.get('swing_lead', 0.0))
+            height, lead = walker.p.swing_height, walker.p.swing_lead
             line.points = [_point(swing_pose(phase.swing_from, phase.swing_to, height, t, phase.duration, lead)[0])
                            for t in np.linspace(0.0, phase.duration, 20)]
             markers.append(line)

@@ -60,7 +60,7 @@ class WalkingInterface:
         module = node.controller.modules[walker]
         self.period = module.velocity_params.period
         self._lock = threading.Lock()
-        self.params = initial_parameters(module.velocity_params, module.p['swing_height'])
+        self.params = initial_parameters(module.velocity_params, module.p.swing_height)
         self._robotis_walking = False    # a ROBOTIS start not yet stopped
         rospy.Subscriber(topics['cmd_vel'], Twist, self._on_cmd_vel)
         rospy.Subscriber(topics['walking_command'], String, self._on_command)

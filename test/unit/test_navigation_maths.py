@@ -7,6 +7,7 @@ import pytest
 from op3_manager import config as cfg
 from op3_manager.modules.footsteps import Footstep, gait_plan, inscribed_box, sampled_zmp_boxes
 from op3_manager.modules.planner import StepLimits, foot_beside, plan_to_goal
+from op3_manager.modules.walking_params import WalkingParams
 
 WALK = cfg.load_yaml('walking.yaml')
 LIMITS = StepLimits.from_config(WALK['planner'])
@@ -34,7 +35,7 @@ def test_a_square_box_shrinks_by_root_two_at_45_degrees_and_not_at_all_unturned(
 def test_a_turning_plan_has_its_boxes_follow_the_support_foot():
     left, right = Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475)
     steps = plan_to_goal(left, right, (0.0, 0.0, math.pi / 2), LIMITS)
-    plan = gait_plan(left, right, steps, WALK['walking'])
+    plan = gait_plan(left, right, steps, WalkingParams.from_config(WALK['walking']))
     assert plan.first_support == ('right' if steps[0].side == 'left' else 'left')
     boxes = sampled_zmp_boxes(plan, 0.008, 10, WALK['walking']['zmp_box'])
     expected = [inscribed_box(WALK['walking']['zmp_box'], plan.zmp_reference_yaw(k * 0.008)) for k in range(len(boxes))]

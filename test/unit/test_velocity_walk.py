@@ -6,11 +6,13 @@ import pytest
 from op3_manager import config as cfg
 from op3_manager.modules.footsteps import Footstep, GaitPlan, sampled_zmp_reference, straight_plan
 from op3_manager.modules.velocity_walk import VelocityCommand, VelocityWalkParams, saturate, velocity_steps
+from op3_manager.modules.walking_params import WalkingParams
 from op3_manager.robot.kinematics import wrap_angle
 
 CONFIG = cfg.load_yaml('walking.yaml')
 PARAMS = VelocityWalkParams.from_config(CONFIG['velocity_walking'], CONFIG['planner'])
 LEFT, RIGHT = Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475)
+WALK = WalkingParams.from_config(CONFIG['walking'])
 
 
 def _relative(support, step):
@@ -75,7 +77,7 @@ def test_top_speeds_meet_the_targets():
 
 
 def test_replanned_plan_keeps_its_past_and_samples():
-    plan = straight_plan(LEFT, RIGHT, CONFIG['walking'])
+    plan = straight_plan(LEFT, RIGHT, WALK)
     for keep in range(len(plan.steps) + 1):
         again = plan.replanned(keep, plan.steps[keep:])
         assert [(p.kind, p.start, p.step_index, p.index) for p in again.phases] == \
@@ -91,7 +93,7 @@ def test_replanned_plan_keeps_its_past_and_samples():
 
 
 def test_phase_at_matches_a_scan():
-    plan = straight_plan(LEFT, RIGHT, CONFIG['walking'])
+    plan = straight_plan(LEFT, RIGHT, WALK)
     for k in range(0, int(plan.duration / 0.008) + 20):
         t = k * 0.008
         expected = next((p for p in plan.phases if t < p.end), plan.phases[-1])

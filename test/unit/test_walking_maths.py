@@ -10,6 +10,7 @@ from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zm
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel, anticipative_tail
 from op3_manager.modules.swing import swing_height_profile, swing_pose
 from op3_manager.modules.trajectory import cubic_blend, minimum_jerk
+from op3_manager.modules.walking_params import WalkingParams
 
 WALK = cfg.load_yaml('walking.yaml')['walking']
 DELTA = 0.008
@@ -17,7 +18,8 @@ DELTA = 0.008
 
 @pytest.fixture(scope='module')
 def plan():
-    return straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475), WALK)
+    return straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475),
+                         WalkingParams.from_config(WALK))
 
 
 @pytest.fixture(scope='module')

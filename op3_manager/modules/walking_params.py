@@ -1,0 +1,74 @@
+"""The walking module's parameters: the ``walking`` section of config/walking.yaml, parsed once
+into frozen dataclasses. The YAML is the only source of the values: a missing or an unknown key
+is a ConfigError at start-up naming the file, the section and the key. Units: m, s, rad, N."""
+from dataclasses import dataclass
+
+from op3_manager.errors import ConfigError
+from op3_manager.modules.config_params import strict_values
+
+MPC_STATES = ('prediction', 'measured', 'estimated')
+FOOTSTEP_FEEDBACK = ('planned', 'measured')
+
+
+@dataclass(frozen=True)
+class ArmSwing:
+    offset: float       # rad of shoulder pitch, arms back from their home while walking
+    amplitude: float    # rad, at the gait frequency
+
+
+@dataclass(frozen=True)
+class GyroDampingParams:
+    enabled: bool
+    gains: dict         # joint kind (e.g. 'ank_pitch') -> rad of goal per rad/s
+
+
+@dataclass(frozen=True)
+class WalkingParams:
+    lip_height: float               # m, the LIP's CoM height
+    gravity: float                  # m/s^2
+    horizon: int                    # MPC samples (of one control cycle each)
+    beta: float                     # weight of the ZMP rate in the MPC's cost
+    zmp_box: tuple                  # m, half sizes (x, y) of the ZMP box around the foot's centre
+    mpc_state: str                  # prediction, measured or estimated
+    measured_gain: float            # share of the estimate blended into the MPC's state
+    measured_velocity_filter: float  # low-pass factor of the measured CoM's velocity
+    bias_time_constant: float       # s, the estimate's bias against the prediction
+    gyro_damping: GyroDampingParams
+    t_ss: float                     # s, single support
+    t_ds: float                     # s, double support
+    t_initial_ds: float             # s, before the first step
+    t_final_ds: float               # s, after the last step
+    v_x: float                      # m/s of the straight walk (its stride is v_x (t_ss + t_ds))
+    steps_in_place: int             # the straight walk's steps on the spot
+    steps_forward: int              # and forward
+    closing_step: bool              # the straight walk ends with the feet side by side
+    first_support: str              # 'left' or 'right'
+    swing_height: float             # m
+    swing_lead: float               # s, the swing's horizontal motion ends this much before touch-down
+    mpc_max_iter: int               # proxsuite iterations (outer) per solve
+    mpc_max_iter_inner: int
+    landing_measure_at: float       # share of the double support at which a landing is measured
+    footstep_feedback: str          # planned or measured
+    arm_swing: ArmSwing
+    settle_time: float              # s of standing after the last step before the walk reports done
+
+    @classmethod
+    def from_config(cls, section, where='config/walking.yaml walking'):
+        v = strict_values(cls, section, where)
+        v['gyro_damping'] = GyroDampingParams(**strict_values(GyroDampingParams, v['gyro_damping'],
+                                                              where + '.gyro_damping'))
+        v['arm_swing'] = ArmSwing(**{k: float(x) for k, x in strict_values(ArmSwing, v['arm_swing'],
+                                                                           where + '.arm_swing').items()})
+        for name in ('lip_height', 'gravity', 'beta', 'measured_gain', 'measured_velocity_filter', 'bias_time_constant',
+                     't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',
+                     'landing_measure_at', 'settle_time'):
+            v[name] = float(v[name])
+        for name in ('horizon', 'steps_in_place', 'steps_forward', 'mpc_max_iter', 'mpc_max_iter_inner'):
+            v[name] = int(v[name])
+        v['closing_step'] = bool(v['closing_step'])
+        v['zmp_box'] = tuple(float(x) for x in v['zmp_box'])
+        for name, allowed in (('mpc_state', MPC_STATES), ('footstep_feedback', FOOTSTEP_FEEDBACK),
+                              ('first_support', ('left', 'right'))):
+            if v[name] not in allowed:
+                raise ConfigError('%s.%s: %r is not one of %s' % (where, name, v[name], ', '.join(allowed)))
+        return cls(**v)
