@@ -44,7 +44,7 @@ class Manager:
         motion = build_motion_modules(manager_cfg.get('motion_modules'))
         sensors = build_sensor_modules(manager_cfg.get('sensor_modules'))
         loss_monitor = PacketLossMonitor.from_config(manager_cfg['bus_loss_report'], model.joint_names, period)
-        self.controller = Controller(model, hardware.bus, hardware.servos.units, motion, sensors, period,
+        self.controller = Controller(model, hardware.bus, hardware.units, motion, sensors, period,
                                      float(manager_cfg.get('ownership_timeout', 3.0)), loss_monitor=loss_monitor)
         if clock is None:
             if manager_cfg.get('realtime', False):
@@ -131,7 +131,7 @@ class Manager:
         stages['cycle'] = t3 - t0
         # the hardware process's own time for the cycle just read: with the manager's 'cycle'
         # it says which side sets the pace of a lockstep run (in-process hardware has none)
-        simulated = self.hardware.compute_time() if hasattr(self.hardware, 'compute_time') else None
+        simulated = self.hardware.compute_time()
         if simulated is not None:
             stages['simulation'] = simulated
             stages['simulation_wait'] = waited

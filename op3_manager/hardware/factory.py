@@ -1,11 +1,8 @@
-"""Assembles the simulated hardware from config: servos, bus and the backend behind them."""
-from dataclasses import dataclass
-
+"""Assembles the simulated hardware from config (hardware/interface.py's contract), in the
+manager's process (local.py) or in a process of its own (process.py)."""
 from op3_manager import config as cfg
-from op3_manager.errors import ConfigError
-from op3_manager.hardware.bus import DynamixelBus
-from op3_manager.hardware.joint_backend import RigidJointBackend
-from op3_manager.hardware.simulated_servos import SimulatedServos, load_device
+from op3_manager.hardware.local import Hardware, build_hardware  # noqa: F401  (the in-process assembly)
+from op3_manager.hardware.process import HardwareProcess
 
 
 def load_hardware_config(override=None):
@@ -13,36 +10,6 @@ def load_hardware_config(override=None):
     return cfg.merged(cfg.load_yaml('hardware.yaml')['hardware'], override or {})
 
 
-@dataclass
-class Hardware:
-    """What the manager talks to (``bus``) and what tests look at (``world``, ``servos``)."""
-    bus: DynamixelBus
-    servos: SimulatedServos
-    world: object
-
-    def close(self):
-        if hasattr(self.world, 'close'):
-            self.world.close()
-
-
 def build_hardware_process(model, hw_cfg, backend='pybullet', initial_q=None):
     """The same hardware in a process of its own (physics overlaps the manager's work)."""
-    from op3_manager.hardware.process import HardwareProcess
     return HardwareProcess(model, hw_cfg, backend=backend, initial_q=initial_q)
-
-
-def build_hardware(model, hw_cfg, backend='pybullet', gui=None, initial_q=None, rigid_inertia=0.01):
-    """The simulated OP3 hardware. backend: 'pybullet' (the world) or 'memory' (independent
-    rigid joints of ``rigid_inertia`` kg.m^2, for unit tests)."""
-    device = load_device(hw_cfg['servo'])
-    q0 = model.init_pose() if initial_q is None else initial_q
-    if backend == 'pybullet':
-        from op3_manager.hardware.world import PyBulletWorld
-        world = PyBulletWorld(model, hw_cfg['world'], hw_cfg['servo'], initial_q=q0, gui=gui)
-    elif backend == 'memory':
-        world = RigidJointBackend(model.joint_names, rigid_inertia, dt=float(hw_cfg['world']['physics_dt']),
-                                  coulomb=float(hw_cfg['servo']['coulomb_friction']), initial=q0)
-    else:
-        raise ConfigError('unknown hardware backend %r (pybullet or memory)' % backend)
-    servos = SimulatedServos(model, world, hw_cfg['servo'], device)
-    return Hardware(bus=DynamixelBus(servos, hw_cfg['bus']), servos=servos, world=world)

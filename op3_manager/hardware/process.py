@@ -10,18 +10,24 @@ bit, what the same hardware in the manager's process gives (test_hardware.py che
 Forwarded world calls (a push) act from the first cycle not yet simulated: one cycle later
 than in the manager's process.
 
-``HardwareProcess`` offers what the manager uses of ``Hardware`` (a ``bus`` with bulk_read,
-sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``servos.units``; a
-``world`` with imu() and ground_truth()) and forwards any other world call (push, contacts...)
-as a synchronous request. Inputs and outputs are plain Python data, pickled over a pipe.
+``HardwareProcess`` implements hardware/interface.py's contract: a ``bus`` with bulk_read,
+sync_write, write, write_bytes, cycle, tables, write_errors and stats; ``units``; a ``world``
+whose imu() and ground_truth() are the last replies' and whose other calls (reset, pushes) are
+synchronous requests. Inputs and outputs are plain Python data, pickled over a pipe.
 """
 import multiprocessing as mp
 import time
 
 from op3_manager.hardware.bus import BulkRead, BusStats
+from op3_manager.hardware.interface import HardwareInterface, SimulatedWorld
+from op3_manager.hardware.local import build_hardware
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
 from op3_manager.hardware.simulated_servos import load_device
 from op3_manager.hardware.units import Units
+
+
+# the world calls a request may name (hardware/interface.py's SimulatedWorld, less the replies' own)
+WORLD_CALLS = ('reset', 'apply_body_wrench', 'push', 'wrench_in_world', 'base_com_in_link', 'torso_pose')
 
 
 def _serve(conn, model_config, hw_cfg, backend, initial_q):
@@ -31,7 +37,6 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
     # the simulator stands in for servos that on the robot compute on their own: it must not
     # take the CPU from the manager's loop when that wakes up at its deadline
     os.nice(int(hw_cfg.get('process', {}).get('nice', 0)))
-    from op3_manager.hardware.factory import build_hardware
     from op3_manager.robot.model import RobotModel
     model = RobotModel.load(model_config)
     hw = build_hardware(model, hw_cfg, backend=backend, initial_q=initial_q, gui=hw_cfg['world'].get('gui', False))
@@ -66,6 +71,8 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         elif kind == 'call':
             name, args, kwargs = payload
             try:
+                if name not in WORLD_CALLS:
+                    raise AttributeError('the hardware process serves %s, not %r' % (', '.join(WORLD_CALLS), name))
                 conn.send(('call', (True, getattr(world, name)(*args, **kwargs))))
             except Exception as exc:  # sent back to the caller, raised there
                 conn.send(('call', (False, exc)))
@@ -103,8 +110,9 @@ class ProcessBus:
         self._owner.start_cycle(writes, period)
 
 
-class ProcessWorld:
-    """The manager-side world: the latest IMU and ground truth, other calls forwarded."""
+class ProcessWorld(SimulatedWorld):
+    """The manager-side world: the latest IMU and ground truth; the other calls are requests
+    to the world in the hardware process (they act from the first cycle not yet simulated)."""
 
     def __init__(self, owner):
         self._owner = owner
@@ -117,16 +125,27 @@ class ProcessWorld:
         instant the bulk read sampled); never waits for the cycle in flight."""
         return self._owner.finished()['truth']
 
-    def __getattr__(self, name):
-        return lambda *args, **kwargs: self._owner.call(name, args, kwargs)
+    def reset(self, q):
+        return self._owner.call('reset', (q,), {})
+
+    def apply_body_wrench(self, link, reference_frame, point, force, torque, delay, duration):
+        return self._owner.call('apply_body_wrench', (link, reference_frame, point, force, torque, delay, duration),
+                                {})
+
+    def push(self, force, duration):
+        return self._owner.call('push', (force, duration), {})
+
+    def wrench_in_world(self, wrench):
+        return self._owner.call('wrench_in_world', (wrench,), {})
+
+    def base_com_in_link(self):
+        return self._owner.call('base_com_in_link', (), {})
+
+    def torso_pose(self):
+        return self._owner.call('torso_pose', (), {})
 
 
-class _Servos:
-    def __init__(self, units):
-        self.units = units
-
-
-class HardwareProcess:
+class HardwareProcess(HardwareInterface):
     def __init__(self, model, hw_cfg, backend='pybullet', initial_q=None):
         device = load_device(hw_cfg['servo'])
         layout = ControlTableLayout(device['control_table'])
@@ -141,7 +160,7 @@ class HardwareProcess:
         if kind != 'ready':
             raise RuntimeError('the hardware process did not start')
         self.bus = ProcessBus(self, tables)
-        self.servos = _Servos(Units(device))
+        self.units = Units(device)
         self.world = ProcessWorld(self)
 
     def start_cycle(self, writes, period):

@@ -14,6 +14,7 @@ import pybullet
 from op3_manager import config as cfg
 from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Disturbances
 from op3_manager.hardware.ground_truth import FootTruth, GroundTruth
+from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
@@ -25,7 +26,7 @@ def _pose(pos, quat):
     return m
 
 
-class PyBulletWorld(JointBackend):
+class PyBulletWorld(JointBackend, SimulatedWorld):
     """The OP3 in PyBullet, in the model's joint order; starts resting on the ground."""
 
     def __init__(self, model, world_cfg, servo_cfg, initial_q=None, gui=None):
