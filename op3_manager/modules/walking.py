@@ -17,9 +17,9 @@ planned; a ``VelocityCommand`` (velocity_walk.py: footsteps generated online fro
 base_footprint, re-planned at every phase so that a new command shapes the next step not yet
 begun; a zero command, or none for ``velocity_walking.timeout``, stops the walk; a velocity
 command during a walk to a goal replaces the goal's remaining steps).
-Odometry (``odometry``): the torso's odom pose from the leg chain of the foot on the ground
-(at its odom pose as measured when it landed) and the IMU's orientation, its yaw taken
-relative to the IMU's yaw when odom was fixed.
+Odometry (``odometry``, leg_odometry.py): the torso's odom pose from the leg chain of the foot
+on the ground (at its odom pose as measured when it landed) and the IMU's orientation, its yaw
+taken relative to the IMU's yaw when odom was fixed.
 """
 import math
 from dataclasses import dataclass, replace
@@ -29,10 +29,11 @@ import numpy as np
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
-from op3_manager.modules.footsteps import (Footstep, GaitPlan, blend_angle, discounted_tails, gait_plan,
+from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController
+from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
@@ -40,8 +41,8 @@ from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
                                                velocity_steps)
 from op3_manager.modules.walking_params import WalkingParams
-from op3_manager.robot.geometry import pose_matrix, yaw_matrix
-from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
+from op3_manager.robot.geometry import pose_matrix
+from op3_manager.robot.kinematics import Kinematics, wrap_angle, yaw_of
 
 
 @dataclass(frozen=True)
@@ -75,18 +76,13 @@ class WalkingModule(MotionModule):
         self.sample_base = 0          # the cycle of the first ZMP sample kept
         self._heading_goal = None     # rad, odom: the heading a walk by velocity holds while not turning
         self._heading_integral = 0.0  # rad s: the heading error integrated over the steps
-        self._odometry_yaw = None     # rad, odom: the torso's yaw from the last odometry call (IMU)
-        self._measured_step = None    # (side, m): the last landing's advance on its support foot, leg chain
         self.stride_gain = 1.0        # planned over measured advance of the walk by velocity's steps
         self.plan = None
         self.finished_plan = None  # the last walk's plan once it is done
         self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
         # odometry's feet: side -> 4x4 odom pose of each sole, each landing measured (leg chain and
         # IMU yaw) whatever feet the controller works from; kept from walk to walk
-        self.estimate = None
-        self._imu_yaw_offset = None
-        self._reanchor_calls = 0
-        self._last_q = None
+        self.odom = None              # LegOdometry (initialize), kept from walk to walk
         self._pending_plan = None
         self.t = 0.0
         self._start_requested = False
@@ -98,6 +94,7 @@ class WalkingModule(MotionModule):
         super().initialize(control_cycle_ms, robot)
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
+        self.odom = LegOdometry(self.kin, robot.config['imu_link'])
         self.ik = KinematicController(robot, self.kc_params, self.kin)
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
@@ -125,9 +122,7 @@ class WalkingModule(MotionModule):
         """The world put the robot somewhere else (a simulation reset): odom is fixed again where
         the feet stand, as at start-up, over the next ``settle_calls`` odometry calls (the joints
         read in the cycle of the reset are still the old pose's)."""
-        self.estimate = None
-        self._imu_yaw_offset = None
-        self._reanchor_calls = int(settle_calls)
+        self.odom.reset(settle_calls)
 
     def close(self):
         """Free the two QP solvers (compiled objects) before the interpreter ends."""
@@ -191,7 +186,7 @@ class WalkingModule(MotionModule):
                 raise CommandRefused('a walk is about to start')
             if stops:
                 return ''
-            if self._last_q is None and self.estimate is None:
+            if not self.odom.seen():
                 raise CommandRefused('the robot has not been seen yet (no odometry)')
             self._pending_velocity, self._pending_plan = command, None
             self._start_requested = True
@@ -219,9 +214,9 @@ class WalkingModule(MotionModule):
         CommandRefused with the planner's reason when it cannot."""
         if self.plan is not None or self._start_requested:
             raise CommandRefused('already walking')
-        if self._last_q is None and self.estimate is None:
+        if not self.odom.seen():
             raise CommandRefused('walk_to: the robot has not been seen yet (no odometry)')
-        left, right = self._stance(self._last_q)
+        left, right = self.odom.start_feet(self.odom.last_q)
         try:
             steps = plan_to_goal(left, right, (goal.x, goal.y, goal.yaw), self.limits)
         except PlanningError as exc:
@@ -235,35 +230,9 @@ class WalkingModule(MotionModule):
         return 'walking: to (%.3f, %.3f, %.1f deg) in %d steps' % (goal.x, goal.y, math.degrees(goal.yaw), len(steps))
 
     # ----------------------------------------------------------------- odometry
-    def _anchor(self, q):
-        """Fix the odom frame: origin between the soles, x along the left sole."""
-        right_in_left = self.kin.support_task(q, 'left').swing_pose
-        mid = 0.5 * right_in_left[:2, 3]
-        odom_from_left = pose_matrix([-mid[0], -mid[1], 0.0], 0.0)
-        self.estimate = {'left': odom_from_left, 'right': odom_from_left @ _flat(right_in_left)}
-        self._imu_yaw_offset = None
-
-    def _stance(self, q):
-        """The feet (Footsteps, odom) a new walk starts from: the left sole where odometry
-        last had it, the right where the leg chain puts it from the left (flat on the ground)."""
-        if self.estimate is None:
-            self._anchor(q)
-        left_pose = self.estimate['left']
-        if q is None:
-            right_pose = self.estimate['right']
-        else:
-            right_pose = left_pose @ _flat(self.kin.support_task(q, 'left').swing_pose)
-        return _footstep('left', left_pose), _footstep('right', right_pose)
-
     def stance(self):
         """(x, y, yaw) in odom of the point between the soles, as odometry has the feet."""
-        if self.estimate is None:
-            if self._last_q is None:
-                return 0.0, 0.0, 0.0
-            self._anchor(self._last_q)
-        left, right = self.estimate['left'], self.estimate['right']
-        return (0.5 * float(left[0, 3] + right[0, 3]), 0.5 * float(left[1, 3] + right[1, 3]),
-                blend_angle(yaw_of(left), yaw_of(right), 0.5))
+        return self.odom.stance()
 
     def progress(self):
         """(steps done, steps planned) of the walk under way or the last one."""
@@ -280,41 +249,12 @@ class WalkingModule(MotionModule):
         return done, len(plan.steps)
 
     def odometry(self, q, imu_quaternion=None):
-        """The torso's (body_link's) 4x4 pose in odom from the measured joints q (rad, model
-        order) and the IMU's orientation (x, y, z, w of imu_link in its own world frame; None:
-        the leg chain's orientation). Position: the chain from the sole on the ground (the
-        walk's root foot, else the left one) at its odom pose; orientation: the IMU's, turned
-        about z so that its yaw matches the chain's when the odom frame was fixed."""
-        q = np.asarray(q, dtype=float)
-        self._last_q = q
-        if self.estimate is None or self._reanchor_calls > 0:
-            self._reanchor_calls = max(self._reanchor_calls - 1, 0)
-            self._anchor(q)
+        """The torso's (body_link's) 4x4 pose in odom (leg_odometry.py) from the measured joints
+        q (rad, model order) and the IMU's orientation (x, y, z, w of imu_link in its own world
+        frame; None: the leg chain's), through the sole on the ground (the walk's root foot,
+        else the left one)."""
         side = self._root(self.plan.phase_at(self.t))[0].side if self.plan is not None else 'left'
-        sole = self.estimate[side]
-        frames = self.kin.frames(q)
-        task = self.kin.support_task(q, side, frames)
-        pose = np.eye(4)
-        pose[:3, :3] = task.torso_rotation
-        pose[:3, 3] = task.torso_position
-        pose = sole @ pose
-        rotation = self._imu_torso_rotation(q, imu_quaternion, pose, frames)
-        if rotation is not None:
-            pose[:3, :3] = rotation
-        self._odometry_yaw = yaw_of(pose)
-        return pose
-
-    def _imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
-        """The torso's odom orientation from the IMU (None without one): imu_link's orientation
-        turned into body_link's, its yaw made relative by the offset fixed the first time
-        (against the chain's odom pose ``chain_pose`` then)."""
-        if imu_quaternion is None:
-            return None
-        imu_in_body = self.kin.link_pose(q, self.robot.config['imu_link'], frames=frames)[:3, :3]
-        body_in_imu_world = matrix_from_quaternion(imu_quaternion) @ imu_in_body.T
-        if self._imu_yaw_offset is None:
-            self._imu_yaw_offset = yaw_of(body_in_imu_world) - yaw_of(chain_pose)
-        return yaw_matrix(-self._imu_yaw_offset) @ body_in_imu_world
+        return self.odom.torso_pose(q, imu_quaternion, side)
 
     # ----------------------------------------------------------------- the cycle
     def _q(self, dxls):
@@ -328,17 +268,17 @@ class WalkingModule(MotionModule):
         if self._pending_plan is not None:
             self.plan, self._pending_plan = self._pending_plan, None
         elif self._pending_velocity is not None:
-            left, right = self._stance(q_goal)
+            left, right = self.odom.start_feet(q_goal)
             self.velocity, self._pending_velocity = self._pending_velocity, None
             self.plan = self._velocity_plan(left, right, self.velocity)
         else:
-            left, right = self._stance(q_goal)
+            left, right = self.odom.start_feet(q_goal)
             self.plan = straight_plan(left, right, self.p)
         self.walk_id += 1
         # the feet's odom poses the controller works from: the plan's, or with footstep_feedback
         # 'measured', each landing as the measured leg chain reports it
         self.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
-        self.estimate = {side: pose.copy() for side, pose in self.feet.items()}
+        self.odom.feet = {side: pose.copy() for side, pose in self.feet.items()}
         self.ik.reset(q_goal)
         com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
         self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
@@ -409,7 +349,7 @@ class WalkingModule(MotionModule):
         covered; at a double support, when the command changed)."""
         self._velocity_age += self.control_cycle
         if self._heading_goal is None or self.velocity.wz != 0.0:   # turning: the heading to hold is the next one
-            self._heading_goal = self._odometry_yaw
+            self._heading_goal = self.odom.last_yaw
             self._heading_integral = 0.0
         if self.velocity.timeout and self._velocity_age > self.velocity_params.timeout + 1e-9:
             self.publish_status(STATUS_INFO, 'walking: no velocity command from %s for %.2f s: stopping'
@@ -436,9 +376,9 @@ class WalkingModule(MotionModule):
             self._update_stride_gain(plan, keep - 2)
         if self.stride_gain != 1.0:
             command = saturate(replace(command, vx=command.vx * self.stride_gain), self.velocity_params)[0]
-        if self.velocity.wz == 0.0 and None not in (self._odometry_yaw, self._heading_goal):
+        if self.velocity.wz == 0.0 and None not in (self.odom.last_yaw, self._heading_goal):
             # not turning: hold the heading, turning back what the soles slipped (the IMU's yaw)
-            error = wrap_angle(self._heading_goal - self._odometry_yaw)
+            error = wrap_angle(self._heading_goal - self.odom.last_yaw)
             gains = self.velocity_params.heading_hold
             self._heading_integral += error * period
             turn = gains['p'] * error + gains['i'] * self._heading_integral
@@ -458,9 +398,10 @@ class WalkingModule(MotionModule):
         support = plan.feet_after(index)['left' if step.side == 'right' else 'right']
         c, s = math.cos(support.yaw), math.sin(support.yaw)
         planned = c * (step.x - support.x) + s * (step.y - support.y)
-        if self._measured_step is None or self._measured_step[0] != step.side or abs(planned) < feedback['min_step']:
+        measured_step = self.odom.last_step
+        if measured_step is None or measured_step[0] != step.side or abs(planned) < feedback['min_step']:
             return
-        measured = self._measured_step[1]
+        measured = measured_step[1]
         if measured * planned <= 0.0:
             return
         wanted = min(max(planned / measured, 1.0), feedback['max_gain'])   # the plan already holds the gain
@@ -495,7 +436,7 @@ class WalkingModule(MotionModule):
         if self._stop_requested:
             self._apply_stop()
         q = self._q(dxls)
-        self._last_q = q
+        self.odom.last_q = q
         self._sensors = sensors
         self.cycle += 1
         self.t = self.cycle * self.control_cycle
@@ -584,34 +525,17 @@ class WalkingModule(MotionModule):
             # odometry measures the landed sole at touch-down and again once both soles are
             # down and loaded (at touch-down the sole still moves; late in the double support the
             # root's heel lifts): the second value is kept
-            self._measured_landing(q, root.side, previous.swing_to.side)
+            self.odom.measure_landing(q, root.side, previous.swing_to.side, _imu_quaternion(self._sensors))
         if first_cycle:
             if previous is not None:
                 landed = previous.swing_to
                 if self.p.footstep_feedback == 'measured':
-                    self.feet = {side: pose.copy() for side, pose in self.estimate.items()}
+                    self.feet = {side: pose.copy() for side, pose in self.odom.feet.items()}
                 else:
                     self.feet[landed.side] = landed.pose()
             task = self.kin.support_task(self._commanded_q(q), root.side)
             self.touchdown = (phase, self.feet[root.side] @ task.swing_pose)
         return root, self.touchdown[1], np.zeros(4)
-
-    def _measured_landing(self, q, root, landed):
-        """Odometry's feet in double support (see landing_measure_at), from the encoders (which
-        see the servos' deflection) and the IMU: the root sole's odom yaw from the IMU's torso yaw
-        less the chain's torso yaw over that sole (a sole that turned on the ground, turned about
-        its centre), then the landed sole through the leg chain from it, flat on the ground."""
-        frames = self.kin.frames(q)
-        measured = self.kin.support_task(q, root, frames)
-        chain = self.estimate[root].copy()
-        chain[:3, :3] = chain[:3, :3] @ measured.torso_rotation
-        quaternion = _imu_quaternion(self._sensors)
-        rotation = self._imu_torso_rotation(q, quaternion, chain, frames)
-        if rotation is not None:
-            root_yaw = yaw_of(rotation) - yaw_of(measured.torso_rotation)
-            self.estimate[root] = pose_matrix(self.estimate[root][:3, 3], root_yaw)
-        self.estimate[landed] = self.estimate[root] @ _flat(measured.swing_pose)
-        self._measured_step = (landed, float(measured.swing_pose[0, 3]))
 
     def _commanded_q(self, q):
         out = q.copy()
@@ -642,17 +566,8 @@ class WalkingModule(MotionModule):
             self.plan = None
 
 
-def _footstep(side, pose):
-    return Footstep(side, float(pose[0, 3]), float(pose[1, 3]), yaw_of(pose))
-
-
 def _imu_quaternion(sensors):
     """The IMU's (x, y, z, w) from the sensor items, or None."""
     if not sensors or 'imu_qw' not in sensors:
         return None
     return [sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']]
-
-
-def _flat(pose):
-    """A sole pose put flat on the ground: its yaw and x, y only."""
-    return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw_of(pose))

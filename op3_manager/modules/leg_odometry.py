@@ -1,0 +1,127 @@
+"""Leg odometry: where the feet and the torso are in ``odom``, from the encoders and the IMU.
+
+The odom frame is fixed when the robot is first seen: origin between the soles, x along the
+left sole, z up, the ground at z = 0; it persists from walk to walk (fixed again after a
+simulation reset). The feet (``feet``: side -> 4x4 odom pose of each sole) are placed at each
+landing through the measured leg chain from the support sole, whose yaw is re-read from the IMU
+(a support foot that turned on the floor); the torso's pose is the chain from the sole on the
+ground at its odom pose, with the IMU's orientation, its yaw relative to the IMU's yaw when odom
+was fixed. What it cannot see: a support foot sliding on the floor. Units: m, rad.
+"""
+import numpy as np
+
+from op3_manager.modules.footsteps import Footstep, blend_angle
+from op3_manager.robot.geometry import pose_matrix, yaw_matrix
+from op3_manager.robot.kinematics import matrix_from_quaternion, yaw_of
+
+
+def flat(pose):
+    """A sole pose put flat on the ground: its yaw and x, y only."""
+    return pose_matrix([pose[0, 3], pose[1, 3], 0.0], yaw_of(pose))
+
+
+def footstep(side, pose):
+    return Footstep(side, float(pose[0, 3]), float(pose[1, 3]), yaw_of(pose))
+
+
+class LegOdometry:
+    def __init__(self, kinematics, imu_link):
+        """``kinematics``: robot/kinematics.Kinematics; ``imu_link``: the IMU's link name."""
+        self.kin = kinematics
+        self.imu_link = imu_link
+        self.feet = None              # side -> 4x4 odom pose of each sole, as odometry has them
+        self.last_q = None            # the last measured joints seen (rad, model order)
+        self.last_yaw = None          # rad, odom: the torso's yaw from the last torso_pose (IMU)
+        self.last_step = None         # (side, m): the last landing's advance on its support foot, leg chain
+        self._imu_yaw_offset = None
+        self._reanchor_calls = 0
+
+    def seen(self):
+        """Whether the robot has been seen (joints read or feet placed)."""
+        return self.last_q is not None or self.feet is not None
+
+    def reset(self, settle_calls=30):
+        """The world put the robot somewhere else: odom is fixed again where the feet stand, over
+        the next ``settle_calls`` torso_pose calls (the joints read in the cycle of the reset are
+        still the old pose's)."""
+        self.feet = None
+        self._imu_yaw_offset = None
+        self._reanchor_calls = int(settle_calls)
+
+    def anchor(self, q):
+        """Fix the odom frame: origin between the soles, x along the left sole."""
+        right_in_left = self.kin.support_task(q, 'left').swing_pose
+        mid = 0.5 * right_in_left[:2, 3]
+        odom_from_left = pose_matrix([-mid[0], -mid[1], 0.0], 0.0)
+        self.feet = {'left': odom_from_left, 'right': odom_from_left @ flat(right_in_left)}
+        self._imu_yaw_offset = None
+
+    def start_feet(self, q):
+        """The feet (Footsteps, odom) a new walk starts from: the left sole where odometry last
+        had it, the right where the leg chain of joints q puts it from the left (flat)."""
+        if self.feet is None:
+            self.anchor(q)
+        left_pose = self.feet['left']
+        if q is None:
+            right_pose = self.feet['right']
+        else:
+            right_pose = left_pose @ flat(self.kin.support_task(q, 'left').swing_pose)
+        return footstep('left', left_pose), footstep('right', right_pose)
+
+    def stance(self):
+        """(x, y, yaw) in odom of the point between the soles."""
+        if self.feet is None:
+            if self.last_q is None:
+                return 0.0, 0.0, 0.0
+            self.anchor(self.last_q)
+        left, right = self.feet['left'], self.feet['right']
+        return (0.5 * float(left[0, 3] + right[0, 3]), 0.5 * float(left[1, 3] + right[1, 3]),
+                blend_angle(yaw_of(left), yaw_of(right), 0.5))
+
+    def torso_pose(self, q, imu_quaternion, side):
+        """The torso's (body_link's) 4x4 odom pose from joints q, the IMU's (x, y, z, w) (None:
+        the chain's orientation) and the sole on the ground, ``side``."""
+        q = np.asarray(q, dtype=float)
+        self.last_q = q
+        if self.feet is None or self._reanchor_calls > 0:
+            self._reanchor_calls = max(self._reanchor_calls - 1, 0)
+            self.anchor(q)
+        sole = self.feet[side]
+        frames = self.kin.frames(q)
+        task = self.kin.support_task(q, side, frames)
+        pose = np.eye(4)
+        pose[:3, :3] = task.torso_rotation
+        pose[:3, 3] = task.torso_position
+        pose = sole @ pose
+        rotation = self.imu_torso_rotation(q, imu_quaternion, pose, frames)
+        if rotation is not None:
+            pose[:3, :3] = rotation
+        self.last_yaw = yaw_of(pose)
+        return pose
+
+    def imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
+        """The torso's odom orientation from the IMU (None without one): imu_link's orientation
+        turned into body_link's, its yaw made relative by the offset fixed the first time
+        (against the chain's odom pose ``chain_pose`` then)."""
+        if imu_quaternion is None:
+            return None
+        imu_in_body = self.kin.link_pose(q, self.imu_link, frames=frames)[:3, :3]
+        body_in_imu_world = matrix_from_quaternion(imu_quaternion) @ imu_in_body.T
+        if self._imu_yaw_offset is None:
+            self._imu_yaw_offset = yaw_of(body_in_imu_world) - yaw_of(chain_pose)
+        return yaw_matrix(-self._imu_yaw_offset) @ body_in_imu_world
+
+    def measure_landing(self, q, root, landed, imu_quaternion):
+        """A landing: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
+        yaw over that sole (a sole that turned on the ground, turned about its centre), then the
+        landed sole through the leg chain of joints q from it, flat on the ground."""
+        frames = self.kin.frames(q)
+        measured = self.kin.support_task(q, root, frames)
+        chain = self.feet[root].copy()
+        chain[:3, :3] = chain[:3, :3] @ measured.torso_rotation
+        rotation = self.imu_torso_rotation(q, imu_quaternion, chain, frames)
+        if rotation is not None:
+            root_yaw = yaw_of(rotation) - yaw_of(measured.torso_rotation)
+            self.feet[root] = pose_matrix(self.feet[root][:3, 3], root_yaw)
+        self.feet[landed] = self.feet[root] @ flat(measured.swing_pose)
+        self.last_step = (landed, float(measured.swing_pose[0, 3]))

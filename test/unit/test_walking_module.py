@@ -1,0 +1,100 @@
+"""The walking module and the navigator on the in-memory backend (rigid joints, no physics):
+refusals with their reasons, a stop that shortens the plan, progress."""
+import math
+
+import numpy as np
+import pytest
+
+from op3_manager.errors import CommandRefused
+from op3_manager.framework.controller import Controller
+from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.modules.navigator import NavigationGoal, NavigatorModule
+from op3_manager.modules.planner import WalkGoal
+from op3_manager.modules.posture import StandModule
+from op3_manager.modules.velocity_walk import VelocityCommand
+from op3_manager.modules.walking import WalkingModule
+
+CYCLE = 0.008
+
+
+def rig(model):
+    modules = [StandModule('stand_module'), WalkingModule('walking_module'), NavigatorModule('navigator')]
+    hw = build_hardware(model, load_hardware_config(), backend='memory')
+    ctl = Controller(model, hw.bus, hw.units, modules, [], CYCLE)
+    return hw, ctl, {m.name: m for m in modules}
+
+
+def run(hw, ctl, walker, cycles, until=None):
+    for _ in range(int(cycles)):
+        ctl.process({})
+        hw.bus.cycle(CYCLE)
+        q = np.array([ctl.dxls[n].present_position for n in walker.robot.joint_names])
+        walker.odometry(q)
+        if until is not None and until():
+            return True
+    return False
+
+
+def stand(hw, ctl, m):
+    ctl.send_command('stand_module', 'stand')
+    ctl.enable_module('stand_module')
+    assert run(hw, ctl, m['walking_module'], 1000, lambda: not m['stand_module'].is_running())
+
+
+def test_the_walking_module_refuses_with_its_reasons(model):
+    hw, ctl, m = rig(model)
+    walker = m['walking_module']
+    run(hw, ctl, walker, 1)
+    with pytest.raises(CommandRefused, match='not walking'):
+        walker.handle_command('stop')
+    with pytest.raises(CommandRefused, match='unknown walking command'):
+        walker.handle_command('moonwalk')
+    with pytest.raises(CommandRefused, match='beyond'):
+        walker.handle_command(WalkGoal(5.0, 0.0, 0.0))
+    with pytest.raises(CommandRefused, match='not finite'):
+        walker.handle_command(VelocityCommand(float('nan'), 0.0, 0.0))
+    assert walker.handle_command(VelocityCommand(0.0, 0.0, 0.0)) == ''   # a zero command while standing: nothing
+    assert not walker.is_running()
+
+
+def test_a_stop_shortens_the_plan_and_closes_the_feet(model):
+    hw, ctl, m = rig(model)
+    walker = m['walking_module']
+    stand(hw, ctl, m)
+    ok, _ = ctl.send_command('walking_module', WalkGoal(0.6, 0.0, 0.0))
+    assert ok
+    ctl.enable_module('walking_module')
+    assert run(hw, ctl, walker, 2000, lambda: walker.plan is not None and walker.progress()[0] >= 3)
+    planned = walker.progress()[1]
+    ctl.send_command('walking_module', 'stop')
+    assert run(hw, ctl, walker, 2000, lambda: walker.plan is None)
+    done, total = walker.progress()
+    assert done == total and total <= 5 < planned          # the step under way, then one closing step
+    plan = walker.finished_plan
+    left, right = plan.final_left, plan.final_right
+    c, s = math.cos(left.yaw), math.sin(left.yaw)
+    along, across = c * (right.x - left.x) + s * (right.y - left.y), -s * (right.x - left.x) + c * (right.y - left.y)
+    assert abs(along) < 1e-9 and across == pytest.approx(-walker.limits.foot_spacing)
+
+
+def test_the_navigator_stands_walks_reports_progress_and_refuses(model):
+    hw, ctl, m = rig(model)
+    walker, navigator = m['walking_module'], m['navigator']
+    run(hw, ctl, walker, 1)
+    ok, reason = ctl.send_command('navigator', NavigationGoal(float('nan'), 0.0, 0.0))
+    assert not ok and 'not a finite pose' in reason
+    ok, reason = ctl.send_command('navigator', 'dance')
+    assert not ok and 'unknown navigation command' in reason
+    ok, _ = ctl.send_command('navigator', NavigationGoal(0.3, 0.0, 0.0, frame='stance'))
+    assert ok and navigator.status().state == 'accepted'
+    assert run(hw, ctl, walker, 1000, lambda: navigator.state == 'standing')     # it sat: it stands up first
+    assert run(hw, ctl, walker, 2000, lambda: navigator.state == 'walking')
+    ok, reason = ctl.send_command('navigator', NavigationGoal(0.1, 0.0, 0.0))
+    assert not ok and 'still running' in reason
+    assert run(hw, ctl, walker, 2000, lambda: navigator.status().steps_done >= 2)
+    status = navigator.status()
+    assert status.steps_remaining > 0 and status.distance_left < 0.3
+    ok, _ = ctl.send_command('navigator', 'cancel')
+    assert ok
+    assert run(hw, ctl, walker, 2000, lambda: navigator.state == 'preempted')
+    assert 'cancelled' in navigator.status().reason
