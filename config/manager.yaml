@@ -60,7 +60,18 @@ ros:
     transform_timeout: 1.0     # s to wait for tf to place a goal given in another frame into odom
     feedback_period: 0.1       # s (manager time) between the action's feedback messages
     goal_timeout: 300.0        # s (manager time): a goal still running then is cancelled
-  publish_synchronously: true  # per-cycle topics without rospy's sender threads (see manager_node.py)
+    navigator: navigator       # the modules the navigation interface drives and reads
+    walker: walking_module
+  modules:                     # the motion modules the node's own commands go to
+    base: base_module          # /robotis/base/ini_pose
+    posture: {stand: stand_module, sit: sit_module}   # /robotis/posture/command
+  judge:                       # how the judge tells what the robot is doing (ros/truth_publisher.py)
+    leg_joint: l_knee          # who owns this joint drives the legs
+    activities:                # module: [label while it runs, label once it has stopped]
+      stand_module: [stand, standing]
+      walking_module: [walk, standing]
+      sit_module: [sit, sitting]
+  publish_synchronously: true  # per-cycle topics without rospy's sender threads (ros/publishers.py)
   topics:
     enable_ctrl_module: /robotis/enable_ctrl_module
     set_joint_ctrl_modules: /robotis/set_joint_ctrl_modules
@@ -86,3 +97,17 @@ ros:
     set_present_joint_ctrl_modules: /robotis/set_present_joint_ctrl_modules
     set_present_ctrl_modules: /robotis/set_present_ctrl_modules
     load_offset: /robotis/load_offset
+    clock: /clock
+    truth_torso_pose: /op3/ground_truth/torso_pose   # the ground truth (world frame)
+    truth_zmp: /op3/ground_truth/zmp
+    truth_com: /op3/ground_truth/com
+    truth_soles: /op3/ground_truth/soles
+    truth_landings: /op3/ground_truth/landings
+    truth_balance: /op3/ground_truth/balance
+    walking_zmp_reference: /op3/walking/zmp_reference   # the walk's references (odom frame)
+    walking_zmp_command: /op3/walking/zmp_command
+    walking_com_reference: /op3/walking/com_reference
+    walking_phase: /op3/walking/phase
+    walking_footsteps: /op3/walking/footsteps
+    markers: /op3/markers
+    cycle_time: /op3/manager/cycle_time

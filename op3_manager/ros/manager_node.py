@@ -17,13 +17,11 @@ import numpy as np
 
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Point, PointStamped, PoseArray, PoseStamped, Quaternion, TransformStamped
+from geometry_msgs.msg import Quaternion, TransformStamped
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Bool, Float64, String
-from visualization_msgs.msg import MarkerArray
+from std_msgs.msg import Bool, String
 from sensor_msgs.msg import JointState
 
-from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
@@ -34,20 +32,14 @@ from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
+from op3_manager.ros.publishers import per_cycle_publisher
 from op3_manager.ros.simulation import SimulationInterface
+from op3_manager.ros.truth_publisher import TruthPublisher
 from op3_manager.ros.walking_interface import WalkingInterface
-from op3_manager.ros.visualization import pose_array, walk_markers
 from op3_manager.srv import (GetJointModule, GetJointModuleResponse, LoadOffset, LoadOffsetResponse, SetJointModule,
                              SetJointModuleResponse, SetModule, SetModuleResponse)
 
 LOG = {1: rospy.loginfo, 2: rospy.logwarn, 3: rospy.logerr}
-
-
-def point_msg(stamp, frame, x, y, z):
-    msg = PointStamped()
-    msg.header.stamp, msg.header.frame_id = stamp, frame
-    msg.point = Point(float(x), float(y), float(z))
-    return msg
 
 
 class ManagerNode:
@@ -76,7 +68,6 @@ class ManagerNode:
         self.duration = float(private('duration', 0.0))
         self.summary_file = private('summary_file', '')
         topics = self.ros_cfg['topics']
-        self.walker_name = self.ros_cfg.get('navigation', {}).get('walker', 'walking_module')
         self.frame_id = self.ros_cfg['frame_id']
         self.imu_frame = self.ros_cfg['imu_frame_id']
         self.timeout = float(self.ros_cfg['command_timeout'])
@@ -90,41 +81,17 @@ class ManagerNode:
             'imu': self._publisher(topics['imu'], conv.Imu),
             'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
         }
-        self.clock_pub = self._publisher('/clock', Clock) if self.lockstep else None
+        self.clock_pub = self._publisher(topics['clock'], Clock) if self.lockstep else None
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
-        eval_cfg = load_section('evaluation.yaml', 'evaluation', '~evaluation')
-        self.eval_cfg = eval_cfg
-        self._judge_again_at = None   # after a simulation reset: when the judge starts again (s)
-        self.judge = BalanceJudge(self.model.sole_size, eval_cfg)
-        self.truth_pub = {
-            'torso': self._publisher('/op3/ground_truth/torso_pose', PoseStamped),
-            'zmp': self._publisher('/op3/ground_truth/zmp', PointStamped),
-            'zmp_ref': self._publisher('/op3/walking/zmp_reference', PointStamped),
-            'zmp_mpc': self._publisher('/op3/walking/zmp_command', PointStamped),
-            'com_ref': self._publisher('/op3/walking/com_reference', PointStamped),
-            'phase': self._publisher('/op3/walking/phase', String),
-            'com': self._publisher('/op3/ground_truth/com', PointStamped),
-            'footsteps': rospy.Publisher('/op3/walking/footsteps', PoseArray, queue_size=1, latch=True),
-            'landings': rospy.Publisher('/op3/ground_truth/landings', PoseArray, queue_size=1, latch=True),
-            'soles': self._publisher('/op3/ground_truth/soles', PoseArray),
-            'balance': rospy.Publisher('/op3/ground_truth/balance', String, queue_size=1, latch=True),
-            'markers': self._publisher('/op3/markers', MarkerArray),
-            'cycle_time': self._publisher('/op3/manager/cycle_time', Float64),
-        }
+        self.truth = TruthPublisher(self, load_section('evaluation.yaml', 'evaluation', '~evaluation'))
         self.tf = tf2_ros.TransformBroadcaster()
-        self.markers_every = int(self.ros_cfg.get('markers_every', 5))
-        self.truth_every = int(self.ros_cfg.get('ground_truth_every', 1))
-        self._published_plan = None
-        self._world_from_odom = None   # 4x4: odom in the world, as tf has it (the ZMP tracking error uses it)
-        self.walk_plans = {}      # walk id -> its (latest) plan, for the summary
-        self.navigation = NavigationInterface(self, self.ros_cfg.get('navigation', {}))
+        self.truth_every = int(self.ros_cfg['ground_truth_every'])
+        self.navigation = NavigationInterface(self, self.ros_cfg['navigation'])
         self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
-        navigation_cfg = self.ros_cfg.get('navigation', {})
-        names = (navigation_cfg.get('navigator', 'navigator'), navigation_cfg.get('walker', 'walking_module'))
+        names = (self.ros_cfg['navigation']['navigator'], self.ros_cfg['navigation']['walker'])
         self.walking = (WalkingInterface(self, topics, *names) if all(n in self.controller.modules for n in names)
                         else None)
-        self._published_landings = 0
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
         self._ini_pose_at = (float(self.manager_cfg.get('ini_pose_delay', 0.5))
                              if self.manager_cfg.get('ini_pose_at_start') else None)
@@ -134,16 +101,7 @@ class ManagerNode:
 
     # ----------------------------------------------------------------- interface
     def _publisher(self, topic, msg_type):
-        """A publisher of a per-cycle topic. rospy's queued publishers hand every message to a
-        sender thread and yield the GIL to it, which costs ~0.1 ms a message here; a synchronous
-        one (``ros.publish_synchronously: true``, the default) writes to the sockets in the loop.
-        rospy's synchronous mode is a queue size of None, which its constructor warns about
-        as if it were forgotten: the publisher is made with a queue size and then set to
-        synchronous through its topic's ``set_queue_size`` (read when each subscriber connects)."""
-        publisher = rospy.Publisher(topic, msg_type, queue_size=10)
-        if self.ros_cfg['publish_synchronously']:
-            publisher.impl.set_queue_size(None)
-        return publisher
+        return per_cycle_publisher(topic, msg_type, self.ros_cfg['publish_synchronously'])
 
     def _subscribe(self, topics):
         c = self.controller
@@ -197,11 +155,11 @@ class ManagerNode:
 
     def _base_pose(self, pose):
         """/robotis/base/ini_pose: the base module takes all joints and moves to the pose."""
-        return self._command_and_enable('base_module', pose)
+        return self._command_and_enable(self.ros_cfg['modules']['base'], pose)
 
     def _posture_command(self, command):
         """/robotis/posture/command: stand or sit, by the stand_module or the sit_module."""
-        target = {'stand': 'stand_module', 'sit': 'sit_module'}.get(command)
+        target = self.ros_cfg['modules']['posture'].get(command)
         if target is None:
             return self.controller.refuse('posture command %r: stand or sit' % command)
         return self._command_and_enable(target, command)
@@ -212,14 +170,6 @@ class ManagerNode:
         if ok:
             self.controller.enable_module(target)
         return ok, reason
-
-    def activity(self):
-        """What the robot is doing, for the judge: from who owns the legs and whether it runs."""
-        owner = self.controller.owner.get('l_knee', 'none')
-        module = self.controller.modules.get(owner)
-        running = module is not None and module.is_running()
-        return {'stand_module': 'stand' if running else 'standing', 'walking_module': 'walk' if running else 'standing',
-                'sit_module': 'sit' if running else 'sitting'}.get(owner, 'wait')
 
     def report(self, level, module, text):
         self.controller.report(level, module, text)
@@ -252,31 +202,16 @@ class ManagerNode:
                 self.pub['status'].publish(conv.status_msg(stamp, level, module, text))
                 LOG.get(level, rospy.loginfo)('[%s] %s' % (module, text))
         truth = self.hardware.world.ground_truth()
-        if self._judge_again_at is not None and manager.now >= self._judge_again_at:
-            self._judge_again_at = None
-            self.judge = BalanceJudge(self.model.sole_size, self.eval_cfg)
-        if truth is not None and self._judge_again_at is None:
-            self.judge.record(manager.now, truth, self.activity())
-            self._judge_zmp_command()
+        self.truth.record(manager.now, truth)
         if manager.cycle_index % self.truth_every == 0:
             self._publish_odometry(stamp, np.array(present), truth)
             if truth is not None:
-                self._publish_truth(stamp, truth)
+                self.truth.publish(stamp, truth, manager.cycle_index, manager.last_stages.get('cycle', 0.0))
         if manager.now >= self._next_diagnostics:
             self._next_diagnostics += float(self.ros_cfg['diagnostics_period'])
             self.pub['diagnostics'].publish(conv.diagnostics_msg(
                 stamp, manager.stats.window_summary(), extra=[conv.bus_loss_status(self.controller.loss_monitor)]))
-            # the judge's verdicts so far (JSON), for tests and dashboards while the run goes on
-            self.truth_pub['balance'].publish(String(json.dumps(self.walk_results(), default=str)))
-
-    def _judge_zmp_command(self):
-        """The walking module's commanded ZMP of this cycle, placed in the world as tf places
-        odom (the true torso over the odometry's torso), for the judge's tracking error."""
-        walker = self.controller.modules.get(self.walker_name)
-        if walker is None or walker.plan is None or not walker.log or self._world_from_odom is None:
-            return
-        zmp = walker.log[-1].zmp_command
-        self.judge.record_zmp_command((self._world_from_odom @ np.array([zmp[0], zmp[1], 0.0, 1.0]))[:2])
+            self.truth.publish_verdicts()
 
     def _transform(self, stamp, parent, child, pose):
         t = TransformStamped()
@@ -303,49 +238,11 @@ class ManagerNode:
         if truth is not None:
             pose = truth.torso_pose
             if odom_pose is not None:
-                self._world_from_odom = pose @ inverse_transform(odom_pose)
+                self.truth.world_from_odom = pose @ inverse_transform(odom_pose)
             transforms.append(self._transform(stamp, world, self.frame_id, pose) if odom_pose is None else
-                              self._transform(stamp, world, odom, self._world_from_odom))
+                              self._transform(stamp, world, odom, self.truth.world_from_odom))
         if transforms:
             self.tf.sendTransform(transforms)
-
-    def _publish_truth(self, stamp, truth):
-        """Ground truth and the walking references (frames: world for the truth, odom for the
-        plan and the references)."""
-        world = self.ros_cfg['world_frame_id']
-        odom = self.ros_cfg['odom_frame_id']
-        pose = truth.torso_pose
-        self.truth_pub['com'].publish(point_msg(stamp, world, *truth.com))
-        self.truth_pub['cycle_time'].publish(Float64(self.manager.last_stages.get('cycle', 0.0) * 1e3))
-        walker = self.controller.modules.get(self.walker_name)
-        plan = None if walker is None else walker.plan
-        if plan is not None and plan is not self._published_plan:
-            self._published_plan = plan
-            self.walk_plans[walker.walk_id] = plan
-            self.truth_pub['footsteps'].publish(pose_array(odom, stamp, [s.pose() for s in plan.steps]))
-        landings = self.judge.landed_poses()
-        if len(landings) != self._published_landings:
-            self._published_landings = len(landings)
-            self.truth_pub['landings'].publish(pose_array(world, stamp, landings))
-        if self.manager.cycle_index % (self.markers_every * self.truth_every) == 0:
-            self.truth_pub['markers'].publish(walk_markers(stamp, truth, walker, self.model.sole_size, landings,
-                                                           self.judge.p['contact_on'], world, odom))
-        msg = PoseStamped()
-        msg.header.stamp, msg.header.frame_id = stamp, world
-        msg.pose.position = Point(*pose[:3, 3])
-        msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
-        self.truth_pub['torso'].publish(msg)
-        soles = [truth.sole_poses['left'], truth.sole_poses['right']]
-        self.truth_pub['soles'].publish(pose_array(world, stamp, soles))
-        if truth.zmp is not None:
-            self.truth_pub['zmp'].publish(point_msg(stamp, world, truth.zmp[0], truth.zmp[1], 0.0))
-        if plan is not None and walker.log:
-            sample = walker.log[-1]
-            zmp_ref, zmp = sample.zmp_reference, sample.zmp_command
-            self.truth_pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
-            self.truth_pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
-            self.truth_pub['com_ref'].publish(point_msg(stamp, odom, *sample.com_reference))
-            self.truth_pub['phase'].publish(String('%s %d' % (sample.phase, sample.step)))
 
     def restart_episode(self):
         """After a simulation reset (in the loop): the goal under way ends, the odometry and the
@@ -353,28 +250,14 @@ class ManagerNode:
         (after ``ini_pose_delay``: the joints read in the reset's cycle are still the old pose's,
         and the base module moves from what it reads)."""
         navigation = self.ros_cfg['navigation']
-        navigator = self.controller.modules.get(navigation.get('navigator', 'navigator'))
+        navigator = self.controller.modules.get(navigation['navigator'])
         if navigator is not None and navigator.is_running():
             self.controller.send_command(navigator.name, Abort('the world was reset'))
-        walker = self.controller.modules.get(navigation.get('walker', 'walking_module'))
+        walker = self.controller.modules.get(navigation['walker'])
         if walker is not None:
             walker.reset_odometry()
-        self.walk_plans = {}
-        self._published_landings = 0
         self._ini_pose_at = self.manager.now + float(self.manager_cfg.get('ini_pose_delay', 0.5))
-        self._judge_again_at = self._ini_pose_at   # the ground truth until then is the old pose's
-
-    def walk_results(self):
-        """The judge's summary against the plans of every walk of the run (footsteps in odom,
-        which the judge places in the world by the feet's true poses when the first walk
-        started), the planned distance from the first walk's start to the last one's end."""
-        plans = [self.walk_plans[k] for k in sorted(self.walk_plans)]
-        if not plans:
-            return self.judge.summary()
-        steps = [(s.side, s.x, s.y) for plan in plans for s in plan.steps]
-        start = 0.5 * (plans[0].left.position + plans[0].right.position)
-        end = 0.5 * (plans[-1].final_left.position + plans[-1].final_right.position)
-        return self.judge.summary(steps, float(np.linalg.norm(end - start)))
+        self.truth.restart(self._ini_pose_at)   # the ground truth until then is the old pose's
 
     def spin(self):
         self.wall_start = time.monotonic()
@@ -400,7 +283,7 @@ class ManagerNode:
         for name, figures in sorted(summary['modules_ms'].items()):
             rospy.loginfo('  module %s: mean %.3f ms, p99 %.3f ms, max %.3f ms'
                           % (name, figures['mean'], figures['p99'], figures['max']))
-        balance = self.walk_results()
+        balance = self.truth.results()
         result = {'timing': summary, 'bus': vars(self.hardware.bus.stats), 'balance': balance,
                   'bus_loss': self.controller.loss_monitor.summary(),
                   'wall_seconds': time.monotonic() - self.wall_start, 'robot_seconds': self.manager.now,

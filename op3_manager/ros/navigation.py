@@ -24,6 +24,7 @@ from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.modules.navigator import ACTIVE, NavigationGoal, NavigationStatus
 from op3_manager.msg import WalkToAction, WalkToFeedback, WalkToResult
+from op3_manager.ros.publishers import per_cycle_publisher
 from op3_manager.robot.kinematics import (inverse_transform, matrix_from_quaternion, quaternion_from_matrix,
                                           rotation_error, wrap_angle, yaw_of)
 
@@ -198,14 +199,14 @@ class NavigationInterface:
 
     def __init__(self, node, cfg):
         self.node = node
-        self.navigator = cfg.get('navigator', 'navigator')
-        self.walker = cfg.get('walker', 'walking_module')
+        self.navigator = cfg['navigator']
+        self.walker = cfg['walker']
         self.odom_frame = node.ros_cfg['odom_frame_id']
         self.period = float(cfg.get('feedback_period', 0.1))
         self.timeout = float(cfg.get('goal_timeout', 300.0))
         self.transform_timeout = float(cfg.get('transform_timeout', 1.0))
         self.available = self.navigator in node.controller.modules and self.walker in node.controller.modules
-        self.odom_pub = node._publisher(cfg.get('odom_topic', '/odom'), Odometry)
+        self.odom_pub = per_cycle_publisher(cfg['odom_topic'], Odometry, node.ros_cfg['publish_synchronously'])
         self._last_odom = None
         if not self.available:
             return
