@@ -19,10 +19,11 @@ from collections import OrderedDict
 import yaml
 
 from op3_manager.config import load_yaml
+from op3_manager.errors import CommandRefused, ConfigError
+from op3_manager.framework import raw_writes
 from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState,
-                                          is_finite_number)
-from op3_manager.errors import CommandRefused, ConfigError, ControlTableError
+                                          ModuleDirectory, is_finite_number)
 
 NONE = 'none'
 DIRECT_MODE = 'DirectControlMode'
@@ -65,9 +66,9 @@ class Controller:
         # lost status packets, reported once a window with their rate (config/manager.yaml by default)
         self.loss_monitor = loss_monitor or PacketLossMonitor.from_config(
             load_yaml('manager.yaml')['manager']['bus_loss_report'], self.joint_names, self.control_cycle)
+        directory = ModuleDirectory(self.modules, self._owner_of)
         for module in self.modules.values():
-            module.peers = self.modules  # other modules, to ask whether they are running (read only)
-            module.owner_of = self._owner_of  # who drives a joint now (read only)
+            module.attach(directory)
             module.initialize(self.control_cycle * 1000.0, model)
             if module.control_mode not in CONTROL_MODES:
                 raise ConfigError('module %s has control mode %r (one of %s)'
@@ -402,42 +403,16 @@ class Controller:
         return True, 'ok'
 
     def sync_write_item(self, item, joint_names, values):
-        """A raw sync write of one control-table item (SyncWriteItem)."""
+        """A raw sync write of one control-table item (SyncWriteItem; raw_writes.py)."""
         if len(joint_names) != len(values):
             return self.refuse('sync_write_item: %d joints but %d values' % (len(joint_names), len(values)))
-        return self._raw_write(item, dict(zip(joint_names, values)))
+        refused = raw_writes.sync_write_item(self.bus, self.dxls, item, dict(zip(joint_names, values)))
+        return self.refuse(refused) if refused else (True, 'ok')
 
     def write_control_table(self, joint, start_item, data_length, data):
-        data = bytes(data)
-        if joint not in self.dxls:
-            return self.refuse('write_control_table: unknown joint %r' % joint)
-        if data_length != len(data):
-            return self.refuse('write_control_table: data_length %d but %d bytes' % (data_length, len(data)))
-        table = self.bus.tables[joint]
-        try:
-            item = table.layout.item(start_item)
-            _check_byte_write(table, item, data)
-        except ControlTableError as exc:
-            return self.refuse('write_control_table: %s' % exc)
-        self.bus.write_bytes(joint, start_item, data)
-        return True, 'ok'
-
-    def _raw_write(self, item, per_joint):
-        layout = next(iter(self.bus.tables.values())).layout
-        try:
-            spec = layout.item(item)
-        except ControlTableError as exc:
-            return self.refuse('sync_write_item: %s' % exc)
-        for joint, value in per_joint.items():
-            if joint not in self.dxls:
-                return self.refuse('sync_write_item: unknown joint %r' % joint)
-            if not spec.writable:
-                return self.refuse('sync_write_item: %s is read-only' % item)
-            if not spec.minimum <= int(value) <= spec.maximum:
-                return self.refuse('sync_write_item: %s = %d for %s is outside [%d, %d]'
-                                    % (item, value, joint, spec.minimum, spec.maximum))
-        self.bus.sync_write(item, {j: int(v) for j, v in per_joint.items()})
-        return True, 'ok'
+        """Raw bytes for one joint (WriteControlTable; raw_writes.py)."""
+        refused = raw_writes.write_control_table(self.bus, self.dxls, joint, start_item, data_length, data)
+        return self.refuse(refused) if refused else (True, 'ok')
 
     def load_offsets(self, path):
         """Offsets (rad) from a YAML file: ``offset: {joint: rad}``, as ROBOTIS' offset file."""
@@ -475,20 +450,6 @@ def _fault(target, command, exc):
     """The words for a command handler that raised something other than a refusal."""
     return 'command %r failed in %s: %s: %s (a fault of the module, not a refusal)' % (
         command, target, type(exc).__name__, exc)
-
-
-def _check_byte_write(table, item, data):
-    """Refuse a WriteControlTable that would not land on whole, writable items."""
-    address, end = item.address, item.address + len(data)
-    while address < end:
-        current = table.layout.item_at(address)
-        if not current.writable:
-            raise ControlTableError('%s is read-only' % current.name)
-        if address + current.size > end:
-            raise ControlTableError('%d bytes do not cover %s' % (len(data), current.name))
-        address += current.size
-        while address < end and address not in table.layout.by_address:
-            address += 1
 
 
 def _ownership_text(owner):

@@ -42,6 +42,15 @@ class DynamixelState:
         return other
 
 
+class ModuleDirectory:
+    """What a motion module may know of the others (read only): the modules by name, and who
+    drives each joint now. The controller makes one and attaches it to every module."""
+
+    def __init__(self, modules, owner_of):
+        self.modules = modules
+        self.owner_of = owner_of
+
+
 class MotionModule:
     """Base class of motion modules (the ROBOTIS MotionModule contract).
 
@@ -64,16 +73,24 @@ class MotionModule:
         self.robot = None
         self._statuses = []
         self._requests = []
-        self.peers = {}  # the controller's modules, set by the controller (read only)
+        self.directory = ModuleDirectory({}, lambda joint: 'none')   # the controller's, once attached
+
+    def attach(self, directory):
+        """The controller gives the module its ModuleDirectory before initialize()."""
+        self.directory = directory
 
     def peer(self, name):
         """Another module of the controller by name (to ask whether it runs), or None."""
-        return self.peers.get(name)
+        return self.directory.modules.get(name)
 
     def peer_running(self, name):
         """Whether the module ``name`` exists and still runs a motion."""
-        module = self.peers.get(name)
+        module = self.directory.modules.get(name)
         return module is not None and module.is_running()
+
+    def owner_of(self, joint):
+        """The module that drives ``joint`` now ('none' if none does)."""
+        return self.directory.owner_of(joint)
 
     def initialize(self, control_cycle_ms, robot):
         """Called once before the first cycle; control_cycle_ms in milliseconds."""
