@@ -28,6 +28,7 @@ import numpy as np
 
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
@@ -543,14 +544,8 @@ class WalkingModule(MotionModule):
         return out
 
     def _swing_arms(self):
-        p = self.p.arm_swing
-        period = 2.0 * (self.plan.t_ss + self.plan.t_ds)
-        t_walk = self.t - self.plan.phases[0].end
-        t_end = self.plan.duration - self.plan.t_final_ds - self.plan.phases[0].end
-        ramp = max(0.0, min(1.0, t_walk / self.plan.t_ss, (t_end - t_walk) / self.plan.t_ss))
-        sign = 1.0 if self.plan.first_support == 'right' else -1.0  # left leg forward first: right arm forward
-        swing = sign * p.amplitude * ramp * math.sin(2.0 * math.pi * max(t_walk, 0.0) / period)
-        offset = p.offset * min(1.0, max(0.0, self.t / self.plan.phases[0].duration))
+        """The shoulders' pitch goals (arm_swing.py)."""
+        offset, swing = arm_swing(self.plan, self.t, self.p.arm_swing)
         # shoulder pitch: + is forward for the right arm, backward for the left (mirrored axes)
         self.result['r_sho_pitch'].goal_position = self.arm_home['r_sho_pitch'] + offset + swing
         self.result['l_sho_pitch'].goal_position = self.arm_home['l_sho_pitch'] - offset + swing
