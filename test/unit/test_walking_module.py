@@ -98,3 +98,24 @@ def test_the_navigator_stands_walks_reports_progress_and_refuses(model):
     assert ok
     assert run(hw, ctl, walker, 2000, lambda: navigator.state == 'preempted')
     assert 'cancelled' in navigator.status().reason
+
+
+def test_a_velocity_command_stands_a_sitting_robot_up_then_walks_and_a_zero_stops_it(model):
+    hw, ctl, m = rig(model)
+    walker, stand = m['walking_module'], m['stand_module']
+    run(hw, ctl, walker, 1)
+    stood_up = []
+
+    def walking():
+        stood_up.append(stand.is_running())
+        return walker.plan is not None and walker.progress()[0] >= 3
+    for _ in range(60):      # a stream of commands at 12.5 Hz while the robot stands up (3 s) and walks
+        ctl.send_command('navigator', VelocityCommand(0.1, 0.0, 0.0))
+        if run(hw, ctl, walker, 10, walking):
+            break
+    assert any(stood_up) and walker.velocity is not None and walker.progress()[0] >= 3
+    done_at_zero = walker.progress()[0]
+    ctl.send_command('navigator', VelocityCommand(0.0, 0.0, 0.0))
+    assert run(hw, ctl, walker, 1000, lambda: walker.plan is None)
+    done, total = walker.progress()
+    assert done == total and total - done_at_zero <= 2     # the step under way, then a closing step
