@@ -24,8 +24,8 @@ from op3_manager.framework import raw_writes
 from op3_manager.framework.bus_health import PacketLossMonitor
 from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_INFO, STATUS_WARN, DynamixelState,
                                           ModuleDirectory, is_finite_number)
+from op3_manager.framework.ownership import NONE, Ownership
 
-NONE = 'none'
 DIRECT_MODE = 'DirectControlMode'
 MOTION_MODE = 'MotionModuleMode'
 OPERATING_MODE = {'position': 3, 'velocity': 1, 'torque': 0}
@@ -47,9 +47,6 @@ class Controller:
         self.modules = OrderedDict((m.name, m) for m in motion_modules)
         self.sensor_modules = list(sensor_modules)
         self.dxls = {n: DynamixelState() for n in self.joint_names}
-        self.owner = {n: NONE for n in self.joint_names}
-        self.enabled = set()
-        self.explicitly_enabled = set()
         self.mode = MOTION_MODE
         self.direct_goals = {}
         self.offsets = {n: 0.0 for n in self.joint_names}
@@ -57,7 +54,6 @@ class Controller:
         self.sensors = {}
         self.statuses = []        # (level, module name, text), drained by the ROS layer
         self.ownership_changed = True
-        self._pending = None      # (new owner map, modules asked to stop, cycles waited)
         self._active_warnings = set()
         self._written_gains = {}
         self.stage_times = {}
@@ -78,6 +74,10 @@ class Controller:
                 raise ConfigError('module %s drives unknown joints %s' % (module.name, bad))
         for sensor in self.sensor_modules:
             sensor.initialize(self.control_cycle * 1000.0, model)
+        # who drives each joint (ownership.py), once the modules know their joints
+        self.ownership = Ownership(self.joint_names, list(self.modules),
+                                   [n for n, m in self.modules.items() if not m.result], self.control_cycle,
+                                   self.ownership_timeout)
 
     # ----------------------------------------------------------------- status
     def report(self, level, module, text):
@@ -213,12 +213,8 @@ class Controller:
         """A module that raises is disabled; its joints hold their position under 'none'."""
         self.report(STATUS_ERROR, module.name, 'process() raised %s: %s; module disabled, its joints hold position'
                     % (type(exc).__name__, exc))
-        self.enabled.discard(module.name)
-        self.explicitly_enabled.discard(module.name)
-        for joint, owner in self.owner.items():
-            if owner == module.name:
-                self.owner[joint] = NONE
-                self.dxls[joint].goal_position = self.dxls[joint].present_position
+        for joint in self.ownership.drop(module.name):
+            self.dxls[joint].goal_position = self.dxls[joint].present_position
         self.ownership_changed = True
         try:
             module.on_module_disable()
@@ -281,7 +277,7 @@ class Controller:
                                 % (len(joint_names), len(module_names)))
         if not joint_names:
             return self.refuse('set_joint_ctrl_modules: no joints given')
-        new_owner = dict(self._pending[0] if self._pending else self.owner)
+        new_owner = self.ownership.planned()
         for joint, module in zip(joint_names, module_names):
             if joint not in self.dxls:
                 return self.refuse('unknown joint %r' % joint)
@@ -290,77 +286,72 @@ class Controller:
             if module != NONE and joint not in self.modules[module].result:
                 return self.refuse('module %s cannot drive %s' % (module, joint))
             new_owner[joint] = module
-        self._request(new_owner)
+        self.ownership.request(new_owner, self._stop)
         return True, 'ok'
 
     def enable_module(self, module_name):
         """Give a module every joint it can drive (``none`` frees all joints)."""
         if module_name == NONE:
-            self.explicitly_enabled.clear()
-            self._request({j: NONE for j in self.joint_names})
+            self.ownership.release_all(self._stop)
             return True, 'ok'
         if module_name not in self.modules:
             return self.refuse('unknown module %r' % module_name)
-        new_owner = dict(self._pending[0] if self._pending else self.owner)
+        new_owner = self.ownership.planned()
         for joint in self.modules[module_name].result:
             new_owner[joint] = module_name
-        self.explicitly_enabled.add(module_name)
-        self._request(new_owner)
+        self.ownership.request(new_owner, self._stop, explicitly=module_name)
         return True, 'ok'
 
     def take_over(self, module_name):
         """Give a module every joint it can drive at once: the modules that lose joints are told
         to stop and switched out in this cycle, without waiting for them (a safety stop)."""
-        new_owner = dict(self.owner)
-        for joint in self.modules[module_name].result:
-            new_owner[joint] = module_name
-        losing = {self.owner[j] for j in self.joint_names if self.owner[j] != new_owner[j] and self.owner[j] != NONE}
-        for name in losing:
-            self.modules[name].stop()
-        self.explicitly_enabled.add(module_name)
-        self._pending = (new_owner, set(), 0)   # nobody to wait for
-        self._advance_ownership()
-        self.report(STATUS_WARN, 'controller', '%s took every joint at once from %s' % (module_name, sorted(losing)))
+        handover, losing = self.ownership.take_over(module_name, self.modules[module_name].result, self._stop)
+        self._hand_over(handover)
+        self.report(STATUS_WARN, 'controller', '%s took every joint at once from %s' % (module_name, losing))
         return True, 'ok'
 
-    def _request(self, new_owner):
-        losing = {self.owner[j] for j in self.joint_names if self.owner[j] != new_owner[j] and self.owner[j] != NONE}
-        for name in losing:
-            self.modules[name].stop()
-        self._pending = (new_owner, losing, 0)
+    def _stop(self, name):
+        self.modules[name].stop()
 
     def _advance_ownership(self):
-        if self._pending is None:
-            return
-        new_owner, losing, waited = self._pending
-        running = [n for n in losing if self.modules[n].is_running()]
-        if running and waited * self.control_cycle < self.ownership_timeout:
-            self._pending = (new_owner, losing, waited + 1)
-            return
-        if running:
+        """One cycle of the ownership handshake (ownership.py)."""
+        handover = self.ownership.advance(lambda name: self.modules[name].is_running())
+        if handover is not None:
+            self._hand_over(handover)
+
+    def _hand_over(self, handover):
+        """Carry out a change of hands: the servos' modes, the modules' enable and disable."""
+        if handover.overdue:
             self.report(STATUS_WARN, 'controller', 'modules %s still running after %.1f s: taking their joints'
-                        % (sorted(running), self.ownership_timeout))
-        self._pending = None
-        old_enabled = set(self.enabled)
-        self._switch_operating_modes(new_owner)
-        self.owner = new_owner
-        owning = {m for m in self.owner.values() if m != NONE}
-        self.explicitly_enabled &= owning | {n for n, m in self.modules.items() if not m.result}
-        self.enabled = owning | self.explicitly_enabled
-        for name in sorted(old_enabled - self.enabled):
+                        % (handover.overdue, self.ownership_timeout))
+        self._switch_operating_modes(handover.old_owner, handover.owner)
+        for name in handover.disabled:
             self.modules[name].enabled = False
             self.modules[name].on_module_disable()
-        for name in [n for n in self.modules if n in self.enabled - old_enabled]:
+        for name in handover.enabled:
             self.modules[name].enabled = True
             self.modules[name].on_module_enable()
         self.ownership_changed = True
         self.report(STATUS_INFO, 'controller', 'joint modules: %s' % _ownership_text(self.owner))
 
-    def _switch_operating_modes(self, new_owner):
+    # the ownership's state, as the node, the modules and the tests read it
+    @property
+    def owner(self):
+        return self.ownership.owner
+
+    @property
+    def enabled(self):
+        return self.ownership.enabled
+
+    @property
+    def explicitly_enabled(self):
+        return self.ownership.explicitly_enabled
+
+    def _switch_operating_modes(self, old_owner, new_owner):
         """A joint given to a module of another control mode: torque off, mode, torque on."""
         for joint, module in new_owner.items():
             mode = self.modules[module].control_mode if module != NONE else 'position'
-            old = self.owner[joint]
+            old = old_owner[joint]
             old_mode = self.modules[old].control_mode if old != NONE else 'position'
             if mode != old_mode:
                 self.bus.write(joint, 'torque_enable', 0)

@@ -57,6 +57,32 @@ class WalkingSample:
     step: int                  # the step the phase belongs to (-1: before the first, after the last)
 
 
+@dataclass
+class WalkState:
+    """The state of one walk, made when it starts (odom frame; m, s, rad)."""
+    arm_home: dict                  # the shoulders' pitch goals when the walk started
+    t: float = 0.0                  # s since the walk started
+    cycle: int = 0
+    feet: dict = None               # side -> 4x4 odom pose of each sole the controller works from
+    lip_state: list = None          # per axis (x, y): the MPC's LIP state (position, velocity)
+    last_zmp: np.ndarray = None     # (2,) the last ZMP applied
+    com_height: float = 0.0         # m
+    unsolved: int = 0               # MPC solves that did not converge
+    estimator: CoMEstimator = None
+    estimated: tuple = None         # this cycle's estimate (position, velocity), when one is used
+    touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
+    done_at: float = None           # s: when the plan's time ran out (the settle before done)
+    sample_base: int = 0            # the cycle of the first ZMP sample kept
+    zmp_samples: np.ndarray = None  # the plan's ZMP box centres from sample_base on
+    zmp_half: np.ndarray = None     # and half sizes
+    zmp_tails: np.ndarray = None    # and anticipative tails
+    replanned_phase: int = None     # walks by velocity: the phase whose first cycle last re-planned
+    plan_velocity: object = None    # the VelocityCommand the steps not yet begun were made from
+    heading_goal: float = None      # rad, the heading held while no turn is commanded
+    heading_integral: float = 0.0   # rad s
+    stride_gain: float = 1.0        # planned over measured advance of the steps
+
+
 class WalkingModule(MotionModule):
     """Parameters: config (a YAML file of config/, default walking.yaml), overrides (dict)."""
 
@@ -69,26 +95,19 @@ class WalkingModule(MotionModule):
         self.limits = StepLimits.from_config(c['planner'])
         self.velocity_params = VelocityWalkParams.from_config(c['velocity_walking'], c['planner'])
         self.velocity = None          # the VelocityCommand the walk follows (None: a planned walk)
-        self._plan_velocity = None    # the command the plan's steps not yet begun were made from
         self._pending_velocity = None
         self._velocity_age = 0.0      # s of robot time since the last velocity command
         self._saturated = False       # the last velocity command was beyond the step limits
-        self._replanned_phase = None  # the index of the phase whose first cycle last re-planned
-        self.sample_base = 0          # the cycle of the first ZMP sample kept
-        self._heading_goal = None     # rad, odom: the heading a walk by velocity holds while not turning
-        self._heading_integral = 0.0  # rad s: the heading error integrated over the steps
-        self.stride_gain = 1.0        # planned over measured advance of the walk by velocity's steps
         self.plan = None
+        self.walk = None           # the WalkState of the walk under way (or the last one)
         self.finished_plan = None  # the last walk's plan once it is done
         self.walk_id = 0           # counts the walks started (a stop's shortened plan keeps its walk's id)
         # odometry's feet: side -> 4x4 odom pose of each sole, each landing measured (leg chain and
         # IMU yaw) whatever feet the controller works from; kept from walk to walk
         self.odom = None              # LegOdometry (initialize), kept from walk to walk
         self._pending_plan = None
-        self.t = 0.0
         self._start_requested = False
         self._stop_requested = False
-        self._done_at = None
         self.log = []             # a WalkingSample per cycle (for the summary and the topics)
 
     def initialize(self, control_cycle_ms, robot):
@@ -108,6 +127,11 @@ class WalkingModule(MotionModule):
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
         self._imu_in_body = None
+
+    @property
+    def t(self):
+        """s since the walk under way (or the last one) started."""
+        return self.walk.t if self.walk is not None else 0.0
 
     def on_module_disable(self):
         """The module lost its joints (a safety stop took them at once): the walk is abandoned."""
@@ -202,9 +226,9 @@ class WalkingModule(MotionModule):
         self._velocity_age = 0.0
         if self.velocity is None:          # a planned walk (or one stopping) follows the velocity from now
             self.velocity = command
-            self._heading_goal = None
+            self.walk.heading_goal = None
             self._stop_requested = False
-            self._replanned_phase = None
+            self.walk.replanned_phase = None
             return 'walking: the walk follows the velocity %s from %s from the next step' % (
                 command.describe(), command.source)
         self.velocity = command
@@ -242,7 +266,7 @@ class WalkingModule(MotionModule):
             return 0, 0
         if self.plan is None:
             return len(plan.steps), len(plan.steps)
-        phase = plan.phase_at(self.t)
+        phase = plan.phase_at(self.walk.t)
         if phase.step_index < 0:
             done = 0 if phase is plan.phases[0] else len(plan.steps)
         else:
@@ -254,7 +278,7 @@ class WalkingModule(MotionModule):
         q (rad, model order) and the IMU's orientation (x, y, z, w of imu_link in its own world
         frame; None: the leg chain's), through the sole on the ground (the walk's root foot,
         else the left one)."""
-        side = self._root(self.plan.phase_at(self.t))[0].side if self.plan is not None else 'left'
+        side = self._root(self.plan.phase_at(self.walk.t))[0].side if self.plan is not None else 'left'
         return self.odom.torso_pose(q, imu_quaternion, side)
 
     # ----------------------------------------------------------------- the cycle
@@ -265,7 +289,7 @@ class WalkingModule(MotionModule):
         q_goal = np.array([dxls[n].goal_position for n in self.robot.joint_names])
         for name, state in self.result.items():
             state.goal_position = dxls[name].goal_position
-        self.arm_home = {n: dxls[n].goal_position for n in ('l_sho_pitch', 'r_sho_pitch')}
+        self.walk = WalkState(arm_home={n: dxls[n].goal_position for n in ('l_sho_pitch', 'r_sho_pitch')})
         if self._pending_plan is not None:
             self.plan, self._pending_plan = self._pending_plan, None
         elif self._pending_velocity is not None:
@@ -278,22 +302,22 @@ class WalkingModule(MotionModule):
         self.walk_id += 1
         # the feet's odom poses the controller works from: the plan's, or with footstep_feedback
         # 'measured', each landing as the measured leg chain reports it
-        self.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
-        self.odom.feet = {side: pose.copy() for side, pose in self.feet.items()}
+        self.walk.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
+        self.odom.feet = {side: pose.copy() for side, pose in self.walk.feet.items()}
         self.ik.reset(q_goal)
-        com = (self.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
-        self.state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
-        self.last_zmp = np.array([com[0], com[1]])
-        self.com_height = self.p.lip_height
-        self.t = 0.0
-        self.cycle = 0
-        self.unsolved = 0
-        self.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
-                                      self.p.bias_time_constant)
+        com = (self.walk.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
+        self.walk.lip_state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
+        self.walk.last_zmp = np.array([com[0], com[1]])
+        self.walk.com_height = self.p.lip_height
+        self.walk.t = 0.0
+        self.walk.cycle = 0
+        self.walk.unsolved = 0
+        self.walk.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
+                                           self.p.bias_time_constant)
         self._sample_plan(0)
-        self._replanned_phase = 0
-        self.touchdown = None
-        self._done_at = None
+        self.walk.replanned_phase = 0
+        self.walk.touchdown = None
+        self.walk.done_at = None
         self.publish_status(STATUS_INFO, 'walking: %d steps planned, %.2f s'
                             % (len(self.plan.steps), self.plan.duration))
 
@@ -301,7 +325,7 @@ class WalkingModule(MotionModule):
         """Keep the steps up to the one under way, then one closing step if the feet are not
         side by side: the walk ends with the feet together."""
         self._stop_requested = False
-        phase = self.plan.phase_at(self.t)
+        phase = self.plan.phase_at(self.walk.t)
         if phase is self.plan.phases[-1]:
             return  # already closing
         keep = phase.step_index + 1 if phase.step_index >= 0 else 0
@@ -315,16 +339,16 @@ class WalkingModule(MotionModule):
                     abs(wrap_angle(beside.yaw - feet[swing].yaw)) > 1e-6:
                 steps.append(beside)
         self.plan = self.plan.replanned(keep, steps[keep:])
-        self._sample_plan(self.cycle)
+        self._sample_plan(self.walk.cycle)
         self.publish_status(STATUS_INFO, 'walking: stopping, %d steps in all' % len(steps))
 
     def _sample_plan(self, start):
         """The plan's ZMP references on the MPC's sample grid from cycle ``start`` on, and their
         anticipative tails."""
-        self.sample_base = int(start)
-        self.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1, start)
-        self.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box, start)
-        self.zmp_tails = discounted_tails(self.zmp_samples, self.decay)
+        self.walk.sample_base = int(start)
+        self.walk.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1, start)
+        self.walk.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box, start)
+        self.walk.zmp_tails = discounted_tails(self.walk.zmp_samples, self.decay)
 
     # ----------------------------------------------------------------- walking by velocity
     def _velocity_plan(self, left, right, command):
@@ -334,9 +358,9 @@ class WalkingModule(MotionModule):
         swing = first_swing(command, default)
         steps = velocity_steps({'left': left, 'right': right}, swing, command, vp.period, vp.limits,
                                self._steps_ahead(vp.period))
-        self._plan_velocity = command
-        self._heading_goal = None
-        self.stride_gain = 1.0
+        self.walk.plan_velocity = command
+        self.walk.heading_goal = None
+        self.walk.stride_gain = 1.0
         return GaitPlan(left, right, steps, 'right' if swing == 'left' else 'left', vp.t_ss, vp.t_ds,
                         vp.t_initial_ds, vp.t_final_ds)
 
@@ -349,20 +373,20 @@ class WalkingModule(MotionModule):
         the steps not yet begun re-planned (at every single support, to keep the horizon
         covered; at a double support, when the command changed)."""
         self._velocity_age += self.control_cycle
-        if self._heading_goal is None or self.velocity.wz != 0.0:   # turning: the heading to hold is the next one
-            self._heading_goal = self.odom.last_yaw
-            self._heading_integral = 0.0
+        if self.walk.heading_goal is None or self.velocity.wz != 0.0:   # turning: the heading to hold is the next one
+            self.walk.heading_goal = self.odom.last_yaw
+            self.walk.heading_integral = 0.0
         if self.velocity.timeout and self._velocity_age > self.velocity_params.timeout + 1e-9:
             self.publish_status(STATUS_INFO, 'walking: no velocity command from %s for %.2f s: stopping'
                                 % (self.velocity.source, self.velocity_params.timeout))
             self.velocity = None
             self._apply_stop()
             return
-        phase = self.plan.phase_at(self.t)
-        if phase.index == self._replanned_phase or phase is self.plan.phases[-1]:
+        phase = self.plan.phase_at(self.walk.t)
+        if phase.index == self.walk.replanned_phase or phase is self.plan.phases[-1]:
             return
-        self._replanned_phase = phase.index
-        if phase.kind == 'ss' or self.velocity != self._plan_velocity:
+        self.walk.replanned_phase = phase.index
+        if phase.kind == 'ss' or self.velocity != self.walk.plan_velocity:
             self._replan(phase)
 
     def _replan(self, phase):
@@ -375,20 +399,20 @@ class WalkingModule(MotionModule):
         command = self.velocity
         if phase.kind == 'ss' and keep >= 2:
             self._update_stride_gain(plan, keep - 2)
-        if self.stride_gain != 1.0:
-            command = saturate(replace(command, vx=command.vx * self.stride_gain), self.velocity_params)[0]
-        if self.velocity.wz == 0.0 and None not in (self.odom.last_yaw, self._heading_goal):
+        if self.walk.stride_gain != 1.0:
+            command = saturate(replace(command, vx=command.vx * self.walk.stride_gain), self.velocity_params)[0]
+        if self.velocity.wz == 0.0 and None not in (self.odom.last_yaw, self.walk.heading_goal):
             # not turning: hold the heading, turning back what the soles slipped (the IMU's yaw)
-            error = wrap_angle(self._heading_goal - self.odom.last_yaw)
+            error = wrap_angle(self.walk.heading_goal - self.odom.last_yaw)
             gains = self.velocity_params.heading_hold
-            self._heading_integral += error * period
-            turn = gains['p'] * error + gains['i'] * self._heading_integral
+            self.walk.heading_integral += error * period
+            turn = gains['p'] * error + gains['i'] * self.walk.heading_integral
             command = saturate(replace(command, wz=command.wz + turn), self.velocity_params)[0]
         steps = velocity_steps(plan.feet_after(keep), swing, command, period, self.velocity_params.limits,
                                self._steps_ahead(period))
         self.plan = plan.replanned(keep, steps)
-        self._plan_velocity = self.velocity
-        self._sample_plan(self.cycle)
+        self.walk.plan_velocity = self.velocity
+        self._sample_plan(self.walk.cycle)
 
     def _update_stride_gain(self, plan, index):
         """The steps land short of their plan (the servos' give and lag): the advance step
@@ -406,26 +430,26 @@ class WalkingModule(MotionModule):
         if measured * planned <= 0.0:
             return
         wanted = min(max(planned / measured, 1.0), feedback['max_gain'])   # the plan already holds the gain
-        self.stride_gain += feedback['filter'] * (wanted - self.stride_gain)
+        self.walk.stride_gain += feedback['filter'] * (wanted - self.walk.stride_gain)
 
     def _mpc(self):
         n = self.horizon
-        k = min(self.cycle - self.sample_base, len(self.zmp_samples) - n - 1)
-        refs = self.zmp_samples[k:k + n]
-        half = self.zmp_half[k:k + n]
+        k = min(self.walk.cycle - self.walk.sample_base, len(self.walk.zmp_samples) - n - 1)
+        refs = self.walk.zmp_samples[k:k + n]
+        half = self.walk.zmp_half[k:k + n]
         zmp0 = np.zeros(2)
         for axis in range(2):
-            z = self.mpc[axis].solve(self.state[axis], self.last_zmp[axis], refs[:, axis],
+            z = self.mpc[axis].solve(self.walk.lip_state[axis], self.walk.last_zmp[axis], refs[:, axis],
                                      refs[:, axis] - half[:, axis], refs[:, axis] + half[:, axis],
-                                     self.zmp_tails[k + n, axis])
+                                     self.walk.zmp_tails[k + n, axis])
             zmp0[axis] = z[0]
-            self.state[axis] = self.lip.step(self.state[axis], z[0])
+            self.walk.lip_state[axis] = self.lip.step(self.walk.lip_state[axis], z[0])
             if not self.mpc[axis].solved:
-                self.unsolved += 1
-                if self.unsolved == 1 or self.unsolved % 125 == 0:
+                self.walk.unsolved += 1
+                if self.walk.unsolved == 1 or self.walk.unsolved % 125 == 0:
                     self.publish_status(STATUS_WARN, 'walking: the %s-axis MPC is not solved (%s), %d times so far'
-                                        % ('xy'[axis], self.mpc[axis].status, self.unsolved))
-        self.last_zmp = zmp0
+                                        % ('xy'[axis], self.mpc[axis].status, self.walk.unsolved))
+        self.walk.last_zmp = zmp0
         return zmp0, refs[0]
 
     def process(self, dxls, sensors):
@@ -439,17 +463,17 @@ class WalkingModule(MotionModule):
         q = self._q(dxls)
         self.odom.last_q = q
         self._sensors = sensors
-        self.cycle += 1
-        self.t = self.cycle * self.control_cycle
+        self.walk.cycle += 1
+        self.walk.t = self.walk.cycle * self.control_cycle
         if self.velocity is not None:
             self._follow_velocity()
         if self.p.mpc_state in ('measured', 'estimated'):
             self._estimate(q, sensors)
             self._measured_state()
         zmp, zmp_ref = self._mpc()
-        com_ref = np.array([self.state[0][0], self.state[1][0], self.com_height])
-        com_vel = np.array([self.state[0][1], self.state[1][1], 0.0])
-        phase = self.plan.phase_at(self.t)
+        com_ref = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0], self.walk.com_height])
+        com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])
+        phase = self.plan.phase_at(self.walk.t)
         root, other_pose, other_vel = self._feet_targets(phase, q)
         weight = 1.0
         if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
@@ -457,17 +481,18 @@ class WalkingModule(MotionModule):
             along = np.dot(zmp_ref - root.position, span) / max(np.dot(span, span), 1e-9)
             weight = float(np.clip(1.0 - along, 0.0, 1.0))
         # the torso faces between the feet (turning steps turn it half a step at a time)
-        torso_yaw = blend_angle(yaw_of(self.feet[root.side]), yaw_of(other_pose), 0.5)
+        torso_yaw = blend_angle(yaw_of(self.walk.feet[root.side]), yaw_of(other_pose), 0.5)
         # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
         com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
-        legs = self.ik.step(q, self.control_cycle, root.side, self.feet[root.side], com_ref, com_vel, torso_yaw,
+        legs = self.ik.step(q, self.control_cycle, root.side, self.walk.feet[root.side], com_ref, com_vel, torso_yaw,
                                     other_pose, other_vel, support_weight=weight, com_acc=com_acc, zmp=zmp)
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
         if self.gyro_damping is not None and sensors and 'gyro_x' in sensors:
             self._damp(q, sensors)
         self._swing_arms()
-        self.log.append(WalkingSample(self.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind, phase.step_index))
+        self.log.append(WalkingSample(self.walk.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind,
+                                      phase.step_index))
         if len(self.log) > 20000:
             del self.log[:10000]
         self._finish_if_done()
@@ -484,21 +509,21 @@ class WalkingModule(MotionModule):
         """This cycle's measured CoM into the estimator (state_estimation.py: the leg chain from
         the root sole and the IMU, placed by the root foot's pose), its bias taken against the
         MPC's prediction for this cycle when the estimate is used bias-corrected."""
-        root, _ = self._root(self.plan.phase_at(self.t))
-        com = measured_com(self.kin.support_task(q, root.side), self.feet[root.side], _imu_quaternion(sensors))
+        root, _ = self._root(self.plan.phase_at(self.walk.t))
+        com = measured_com(self.kin.support_task(q, root.side), self.walk.feet[root.side], _imu_quaternion(sensors))
         corrected = self.p.mpc_state == 'estimated'
-        predicted = np.array([self.state[0][0], self.state[1][0]])
-        self._estimated = self.estimator.update(com[:2], predicted if corrected else None)
+        predicted = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0]])
+        self.walk.estimated = self.walk.estimator.update(com[:2], predicted if corrected else None)
 
     def _measured_state(self):
         """The MPC's state from the estimate (raw with ``mpc_state: measured``, less its slow
         bias with ``estimated``). ``measured_gain`` in [0, 1] blends it into the MPC's own
         prediction (1: the estimate replaces it)."""
-        position, velocity = self._estimated
+        position, velocity = self.walk.estimated
         gain = self.p.measured_gain
         for axis in range(2):
             measured = np.array([position[axis], velocity[axis]])
-            self.state[axis] = self.state[axis] + gain * (measured - self.state[axis])
+            self.walk.lip_state[axis] = self.walk.lip_state[axis] + gain * (measured - self.walk.lip_state[axis])
 
     def _root(self, phase):
         """(the root foot of the kinematic controller, the single support just ended or None).
@@ -515,13 +540,13 @@ class WalkingModule(MotionModule):
     def _feet_targets(self, phase, q):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
         if phase.kind == 'ss':
-            self.touchdown = None
+            self.walk.touchdown = None
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, self.p.swing_height,
-                                  self.t - phase.start, phase.duration, self.p.swing_lead)
+                                  self.walk.t - phase.start, phase.duration, self.p.swing_lead)
             return phase.support, pose_matrix(pos[:3], pos[3]), vel
         root, previous = self._root(phase)
-        first_cycle = self.touchdown is None or self.touchdown[0] is not phase
-        since = self.t - phase.start - self.p.landing_measure_at * phase.duration
+        first_cycle = self.walk.touchdown is None or self.walk.touchdown[0] is not phase
+        since = self.walk.t - phase.start - self.p.landing_measure_at * phase.duration
         if previous is not None and (first_cycle or -1e-9 <= since < self.control_cycle - 1e-9):
             # odometry measures the landed sole at touch-down and again once both soles are
             # down and loaded (at touch-down the sole still moves; late in the double support the
@@ -531,12 +556,12 @@ class WalkingModule(MotionModule):
             if previous is not None:
                 landed = previous.swing_to
                 if self.p.footstep_feedback == 'measured':
-                    self.feet = {side: pose.copy() for side, pose in self.odom.feet.items()}
+                    self.walk.feet = {side: pose.copy() for side, pose in self.odom.feet.items()}
                 else:
-                    self.feet[landed.side] = landed.pose()
+                    self.walk.feet[landed.side] = landed.pose()
             task = self.kin.support_task(self._commanded_q(q), root.side)
-            self.touchdown = (phase, self.feet[root.side] @ task.swing_pose)
-        return root, self.touchdown[1], np.zeros(4)
+            self.walk.touchdown = (phase, self.walk.feet[root.side] @ task.swing_pose)
+        return root, self.walk.touchdown[1], np.zeros(4)
 
     def _commanded_q(self, q):
         out = q.copy()
@@ -545,17 +570,17 @@ class WalkingModule(MotionModule):
 
     def _swing_arms(self):
         """The shoulders' pitch goals (arm_swing.py)."""
-        offset, swing = arm_swing(self.plan, self.t, self.p.arm_swing)
+        offset, swing = arm_swing(self.plan, self.walk.t, self.p.arm_swing)
         # shoulder pitch: + is forward for the right arm, backward for the left (mirrored axes)
-        self.result['r_sho_pitch'].goal_position = self.arm_home['r_sho_pitch'] + offset + swing
-        self.result['l_sho_pitch'].goal_position = self.arm_home['l_sho_pitch'] - offset + swing
+        self.result['r_sho_pitch'].goal_position = self.walk.arm_home['r_sho_pitch'] + offset + swing
+        self.result['l_sho_pitch'].goal_position = self.walk.arm_home['l_sho_pitch'] - offset + swing
 
     def _finish_if_done(self):
-        if self.t < self.plan.duration:
+        if self.walk.t < self.plan.duration:
             return
-        if self._done_at is None:
-            self._done_at = self.t
-        if self.t - self._done_at >= self.p.settle_time:
+        if self.walk.done_at is None:
+            self.walk.done_at = self.walk.t
+        if self.walk.t - self.walk.done_at >= self.p.settle_time:
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
             self.plan = None
