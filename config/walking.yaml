@@ -6,7 +6,7 @@ kinematic_control:
   task_error_from: commanded # task error of the commanded joints; or measured
   max_joint_rate: 4.8        # rad/s: the XM430-W350's no-load speed
   deflection_compensation:
-    enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see docs/walking.md, "Landing accuracy")
+    enabled: true            # add tau / k to each leg goal: the servo's give under the load it carries (see docs/design-notes.md, "Landing accuracy")
     stiffness: 37.74         # N.m/rad of the legs' P loop: P 1600 -> (1600/128) PWM per tick / 885 * 4.1 N.m / 0.001534 rad
     gravity: 9.81            # m/s^2 of the weight the legs carry
     joints: [hip_roll, hip_pitch, knee, ank_pitch, ank_roll]
@@ -21,7 +21,7 @@ servo_gains:
   # position P/I/D gains (Dynamixel units) the stand, walk and sit modules ask of the leg servos;
   # the OP3's init file has P 800, I 0, D 0 (about 19 N.m/rad: the legs sag under the body's
   # weight and the swing leg lags its cubic by some 70 ms). P 1600 doubles the stiffness, D 3000
-  # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see docs/walking.md, "Landing accuracy").
+  # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see docs/design-notes.md, "Landing accuracy").
   # deflection_compensation's stiffness must follow p (test_walking_maths checks it).
   legs: {p: 1600, i: 0, d: 3000}
 posture:
@@ -101,7 +101,7 @@ velocity_walking:
     turn: 0.29               # rad for the leading foot, half that for the other: 0.52 rad/s
 navigation:
   # walking to a goal (the navigator module): when the walk ends, odometry's stance against the goal
-  position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see docs/walking.md, "Landing accuracy")
+  position_tolerance: 0.02   # m: a correcting step shorter than this lands no better (see docs/design-notes.md, "Landing accuracy")
   yaw_tolerance_deg: 1.0    # a side walk can end 1.9 deg turned: one short turn in place corrects it
   max_corrections: 2         # short correcting walks when the stance is beyond the tolerances
 fall_guard:                  # modules/fall_guard.py: a fall, from the IMU alone, and the safe stop

@@ -15,6 +15,7 @@ ROS or PyBullet.
 import math
 import time
 from collections import OrderedDict
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import yaml
 
@@ -26,6 +27,7 @@ from op3_manager.framework.module import (CONTROL_MODES, STATUS_ERROR, STATUS_IN
                                           ModuleDirectory, is_finite_number)
 from op3_manager.framework.ownership import NONE, Ownership
 
+Result = Tuple[bool, str]   # (ok, the reason a request was refused, or 'ok')
 DIRECT_MODE = 'DirectControlMode'
 MOTION_MODE = 'MotionModuleMode'
 OPERATING_MODE = {'position': 3, 'velocity': 1, 'torque': 0}
@@ -80,7 +82,8 @@ class Controller:
                                    self.ownership_timeout)
 
     # ----------------------------------------------------------------- status
-    def report(self, level, module, text):
+    def report(self, level: int, module: str, text: str) -> None:
+        """Queue a status (STATUS_INFO / WARN / ERROR) of ``module`` for /robotis/status."""
         self.statuses.append((level, module, text))
 
     def drain_statuses(self):
@@ -96,7 +99,12 @@ class Controller:
             self._active_warnings.discard(key)
 
     # ----------------------------------------------------------------- the cycle
-    def process(self, sensors_in=None):
+    def process(self, sensors_in: Optional[Dict[str, float]] = None) -> None:
+        """One control cycle: read the bus, run the sensor and motion modules, write the goals.
+
+        Args:
+            sensors_in: sensor items from outside the modules (the IMU's: gyro_x.., imu_qx..).
+        """
         t0 = self.clock()
         self._read()
         t1 = self.clock()
@@ -195,8 +203,12 @@ class Controller:
     def _owner_of(self, joint):
         return self.owner.get(joint, NONE)
 
-    def send_command(self, target, command):
-        """A command from outside (a topic) to a module; (ok, reason)."""
+    def send_command(self, target: str, command: Any) -> Result:
+        """A command from outside (a topic) to a module.
+
+        Returns:
+            (ok, reason): a refusal (CommandRefused) or a module's fault is reported and refused.
+        """
         if target not in self.modules:
             return self.refuse('unknown module %r' % target)
         try:
@@ -265,12 +277,17 @@ class Controller:
                     self._written_gains[(joint, gain)] = value
 
     # ----------------------------------------------------------------- ownership
-    def present_modules(self):
+    def present_modules(self) -> Tuple[List[str], List[str]]:
         """(joint names, owning module names) as published on present_joint_ctrl_modules."""
         return list(self.joint_names), [self.owner[j] for j in self.joint_names]
 
-    def set_joint_modules(self, joint_names, module_names):
-        """Give each joint to a module (or 'none'), with the ROBOTIS stop/wait handshake."""
+    def set_joint_modules(self, joint_names: Sequence[str], module_names: Sequence[str]) -> Result:
+        """Give each joint to a module (or 'none'), with the ROBOTIS stop/wait handshake.
+
+        Returns:
+            (ok, reason): refused for a length mismatch, an unknown joint or module, or a joint
+            the module cannot drive.
+        """
         joint_names, module_names = list(joint_names), list(module_names)
         if len(joint_names) != len(module_names):
             return self.refuse('set_joint_ctrl_modules: %d joint names but %d module names'
@@ -289,8 +306,12 @@ class Controller:
         self.ownership.request(new_owner, self._stop)
         return True, 'ok'
 
-    def enable_module(self, module_name):
-        """Give a module every joint it can drive (``none`` frees all joints)."""
+    def enable_module(self, module_name: str) -> Result:
+        """Give a module every joint it can drive (``none`` frees all joints).
+
+        Returns:
+            (ok, reason): refused for an unknown module.
+        """
         if module_name == NONE:
             self.ownership.release_all(self._stop)
             return True, 'ok'
@@ -302,7 +323,7 @@ class Controller:
         self.ownership.request(new_owner, self._stop, explicitly=module_name)
         return True, 'ok'
 
-    def take_over(self, module_name):
+    def take_over(self, module_name: str) -> Result:
         """Give a module every joint it can drive at once: the modules that lose joints are told
         to stop and switched out in this cycle, without waiting for them (a safety stop)."""
         handover, losing = self.ownership.take_over(module_name, self.modules[module_name].result, self._stop)
@@ -359,7 +380,12 @@ class Controller:
                 self.bus.write(joint, 'torque_enable', 1)
 
     # ----------------------------------------------------------------- other commands
-    def set_control_mode(self, mode):
+    def set_control_mode(self, mode: str) -> Result:
+        """DirectControlMode (goals from set_direct_goals) or MotionModuleMode.
+
+        Returns:
+            (ok, reason): refused for another mode.
+        """
         if mode not in (DIRECT_MODE, MOTION_MODE):
             return self.refuse('unknown control mode %r (%s or %s)' % (mode, DIRECT_MODE, MOTION_MODE))
         if mode == self.mode:
@@ -371,8 +397,13 @@ class Controller:
         self.report(STATUS_INFO, 'controller', 'control mode: %s' % mode)
         return True, 'ok'
 
-    def set_direct_goals(self, names, positions):
-        """Goals (rad) for joints in direct mode, or for joints owned by 'none'."""
+    def set_direct_goals(self, names: Sequence[str], positions: Sequence[float]) -> Result:
+        """Goals (rad) for joints in direct mode, or for joints owned by 'none'.
+
+        Returns:
+            (ok, reason): refused for a length mismatch, an unknown joint, a value not finite,
+            a joint a module owns; a goal beyond its limits is clamped (STATUS_WARN).
+        """
         names, positions = list(names), list(positions)
         if len(names) != len(positions):
             return self.refuse('set_joint_states: %d names but %d positions' % (len(names), len(positions)))
@@ -393,20 +424,32 @@ class Controller:
         self.direct_goals.update(accepted)
         return True, 'ok'
 
-    def sync_write_item(self, item, joint_names, values):
-        """A raw sync write of one control-table item (SyncWriteItem; raw_writes.py)."""
+    def sync_write_item(self, item: str, joint_names: Sequence[str], values: Sequence[int]) -> Result:
+        """A raw sync write of one control-table item (SyncWriteItem; raw_writes.py).
+
+        Returns:
+            (ok, reason): refused for an unknown item or joint, a read-only item, a value out of range.
+        """
         if len(joint_names) != len(values):
             return self.refuse('sync_write_item: %d joints but %d values' % (len(joint_names), len(values)))
         refused = raw_writes.sync_write_item(self.bus, self.dxls, item, dict(zip(joint_names, values)))
         return self.refuse(refused) if refused else (True, 'ok')
 
-    def write_control_table(self, joint, start_item, data_length, data):
-        """Raw bytes for one joint (WriteControlTable; raw_writes.py)."""
+    def write_control_table(self, joint: str, start_item: str, data_length: int, data: bytes) -> Result:
+        """Raw bytes for one joint (WriteControlTable; raw_writes.py).
+
+        Returns:
+            (ok, reason): refused unless the bytes land on whole, writable items.
+        """
         refused = raw_writes.write_control_table(self.bus, self.dxls, joint, start_item, data_length, data)
         return self.refuse(refused) if refused else (True, 'ok')
 
-    def load_offsets(self, path):
-        """Offsets (rad) from a YAML file: ``offset: {joint: rad}``, as ROBOTIS' offset file."""
+    def load_offsets(self, path: str) -> Result:
+        """Offsets (rad) from a YAML file: ``offset: {joint: rad}``, as ROBOTIS' offset file.
+
+        Returns:
+            (ok, reason): refused for a file that cannot be read, an unknown joint, a bad value.
+        """
         try:
             with open(path) as f:
                 data = yaml.safe_load(f) or {}
@@ -426,12 +469,13 @@ class Controller:
         self.report(STATUS_INFO, 'controller', 'offsets loaded from %s (%d joints)' % (path, len(parsed)))
         return True, 'ok'
 
-    def enable_offsets(self, enable):
+    def enable_offsets(self, enable: bool) -> Result:
+        """Apply the loaded offsets to the goals (or stop applying them)."""
         self.offsets_enabled = bool(enable)
         self.report(STATUS_INFO, 'controller', 'offsets %s' % ('enabled' if enable else 'disabled'))
         return True, 'ok'
 
-    def refuse(self, reason):
+    def refuse(self, reason: str) -> Result:
         """Report a refused request as STATUS_ERROR; (False, reason)."""
         self.report(STATUS_ERROR, 'controller', reason)
         return False, reason

@@ -9,13 +9,17 @@ the last command ('commanded'). The task error is taken from the measured joints
 command ('task_error_from'). On the XM430's compliant position loop (about 19 N.m/rad) with
 the bus's two-cycle pipeline, the measured variants fail: a measured base drops the servo
 error that holds the robot up against gravity, and a measured error closes a 60 1/s loop
-around 30-50 ms of servo and bus lag, which oscillates (see docs/walking.md, "Kinematic control on compliant servos").
+around 30-50 ms of servo and bus lag, which oscillates (see docs/design-notes.md, "Kinematic
+control on compliant servos").
 World references are turned into the support sole's frame with the support foot's planned
 world pose. On top of the integrated command the goals get two feed-forwards: the servos' give
 under the ground's push (``deflection_compensation``) and a lead of the swing leg's motion by
-the servo loop's lag (``velocity_lead``); see docs/walking.md, "Landing accuracy". Units: metres,
+the servo loop's lag (``velocity_lead``); see docs/design-notes.md, "Landing accuracy". Units: metres,
 radians, seconds.
 """
+from dataclasses import dataclass
+from typing import Optional
+
 import numpy as np
 
 from op3_manager.errors import ConfigError
@@ -29,6 +33,22 @@ def _task_error(task, com_target, torso_target, other_target):
     return np.concatenate([com_target - task.com, rotation_error(torso_target, task.torso_rotation),
                            other_target[:3, 3] - task.swing_pose[:3, 3],
                            rotation_error(other_target[:3, :3], task.swing_pose[:3, :3])])
+
+
+@dataclass(frozen=True)
+class TaskTargets:
+    """The references of one cycle of the kinematic controller (world frame; m, s, rad)."""
+    support: str                        # 'left' or 'right': the sole the chain is rooted at
+    support_pose: np.ndarray            # 4x4 world pose of the support sole
+    com: np.ndarray                     # (3,) the CoM reference
+    com_velocity: np.ndarray            # (3,) m/s
+    other_pose: np.ndarray              # 4x4 world pose of the other sole
+    other_velocity: np.ndarray          # (vx, vy, vz, wz) of the other sole
+    torso_yaw: float = 0.0              # the upright torso's yaw, unless torso_rotation is given
+    torso_rotation: Optional[np.ndarray] = None   # 3x3 world orientation of the torso
+    support_weight: float = 1.0         # the share of the weight on the support foot
+    com_acceleration: Optional[np.ndarray] = None  # (3,) m/s^2, for the deflection feed-forward
+    zmp: Optional[np.ndarray] = None    # (2,) the ZMP the ground pushes at, for the feed-forward
 
 
 class KinematicController:
@@ -78,13 +98,21 @@ class KinematicController:
         """Start integrating from a full joint vector (rad)."""
         self.q_cmd = np.asarray(q_measured, dtype=float)[self.leg_index].copy()
 
-    def step(self, q_measured, dt, support, support_pose, com_ref, com_vel, torso_yaw, other_pose_ref, other_vel,
-             torso_rotation=None, support_weight=1.0, com_acc=None, zmp=None):
-        """One cycle. support_pose: 4x4 world pose of the support sole; com_ref/com_vel: world
-        (m, m/s); torso_yaw: world yaw of the upright torso (rad), or torso_rotation: its full
-        world orientation (3x3); other_pose_ref: 4x4 world pose of the
-        other sole, other_vel: its (vx, vy, vz, wz) in world. Returns the 12 leg goals (rad), in
-        RobotModel.leg_joints order."""
+    def step(self, q_measured: np.ndarray, dt: float, targets: 'TaskTargets') -> np.ndarray:
+        """One cycle of the kinematic controller.
+
+        Args:
+            q_measured: the measured joints (rad, model order).
+            dt: the cycle (s).
+            targets: the tasks' references (TaskTargets, world frame).
+        Returns:
+            The 12 leg goals (rad), in RobotModel.leg_joints order.
+        """
+        support, support_pose = targets.support, targets.support_pose
+        com_ref, com_vel = targets.com, targets.com_velocity
+        other_pose_ref, other_vel = targets.other_pose, targets.other_velocity
+        torso_yaw, torso_rotation = targets.torso_yaw, targets.torso_rotation
+        support_weight, com_acc, zmp = targets.support_weight, targets.com_acceleration, targets.zmp
         q_measured = np.asarray(q_measured, dtype=float)
         if self.q_cmd is None:
             self.reset(q_measured)

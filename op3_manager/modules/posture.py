@@ -13,7 +13,7 @@ import numpy as np
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config
-from op3_manager.modules.kinematic_control import KinematicController
+from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.trajectory import cubic_blend
 from op3_manager.robot.kinematics import Kinematics, rotation_error, skew
 
@@ -94,8 +94,8 @@ class CoMHeightMotion(MotionModule):
             com = m['com0'] + s * (m['com1'] - m['com0'])
             vel = ds * (m['com1'] - m['com0'])
             torso = _slerp_rotation(m['torso0'], m['torso1'], s)
-            legs = self.ik.step(q, self.control_cycle, 'left', np.eye(4), com, vel, 0.0, m['right'],
-                                        np.zeros(4), torso_rotation=torso, support_weight=0.5)
+            legs = self.ik.step(q, self.control_cycle, TaskTargets('left', np.eye(4), com, vel, m['right'], np.zeros(4),
+                                                                   torso_rotation=torso, support_weight=0.5))
             for name, value in zip(self.leg_joints, legs):
                 self.result[name].goal_position = float(value)
             return

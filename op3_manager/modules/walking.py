@@ -33,7 +33,7 @@ from op3_manager.modules.config_params import apply_servo_gains, load_module_con
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
 from op3_manager.modules.gyro_damping import GyroDamping
-from op3_manager.modules.kinematic_control import KinematicController
+from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import AxisMpc, LipModel
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
@@ -484,8 +484,10 @@ class WalkingModule(MotionModule):
         torso_yaw = blend_angle(yaw_of(self.walk.feet[root.side]), yaw_of(other_pose), 0.5)
         # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
         com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
-        legs = self.ik.step(q, self.control_cycle, root.side, self.walk.feet[root.side], com_ref, com_vel, torso_yaw,
-                                    other_pose, other_vel, support_weight=weight, com_acc=com_acc, zmp=zmp)
+        legs = self.ik.step(q, self.control_cycle, TaskTargets(root.side, self.walk.feet[root.side], com_ref, com_vel,
+                                                               other_pose, other_vel, torso_yaw=torso_yaw,
+                                                               support_weight=weight, com_acceleration=com_acc,
+                                                               zmp=zmp))
         for name, value in zip(self.robot.leg_joints, legs):
             self.result[name].goal_position = float(value)
         if self.gyro_damping is not None and sensors and 'gyro_x' in sensors:
