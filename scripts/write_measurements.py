@@ -41,6 +41,17 @@ def _format(value):
     return str(value)
 
 
+def machine(results_dir):
+    """The machine the benchmarks ran on, from their JSON (Python, CPUs, platform)."""
+    for name in sorted(os.listdir(results_dir)):
+        if name.endswith('.json'):
+            with open(os.path.join(results_dir, name)) as f:
+                m = json.load(f).get('machine')
+            if m:
+                return 'Python %s, %s CPUs, %s' % (m.get('python'), m.get('cpus'), m.get('platform'))
+    return 'unknown'
+
+
 def table(results_dir):
     rows = ['| benchmark | figures |', '|---|---|']
     for name in sorted(os.listdir(results_dir)):
@@ -68,7 +79,8 @@ def main():
         sys.exit('write_measurements: %s has no markers' % path)
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
-    block = [BEGIN, '', 'Latest `make bench` (%s):' % stamp, ''] + table(results_dir) + ['', END]
+    block = [BEGIN, '', 'Latest `make bench` (%s; %s):' % (stamp, machine(results_dir)), ''] + table(results_dir) + \
+        ['', END]
     with open(path, 'w') as f:
         f.write(head + '\n'.join(block) + tail)
     print('write_measurements: docs/measurements.md (%s)' % stamp)

@@ -50,17 +50,8 @@ class ManagerNode:
         for key in ('realtime', 'control_cycle_ms', 'real_time_factor'):
             if rospy.has_param('~' + key):
                 self.manager_cfg[key] = rospy.get_param('~' + key)
-        hw_cfg = load_hardware_config(rospy.get_param('~hardware', {}))
-        robot_cfg = load_section('robot.yaml', 'robot', '~robot')
-        self.model = RobotModel.load(robot_cfg)
-        hw_cfg['world']['gui'] = bool(private('gui', hw_cfg['world'].get('gui', False)))
-        if self.manager_cfg.get('hardware_process', True):
-            if not self.manager_cfg.get('realtime', False):
-                # lockstep: the manager waits for the physics anyway; no reason to slow it down
-                hw_cfg.setdefault('process', {})['nice'] = 0
-            self.hardware = build_hardware_process(self.model, hw_cfg)
-        else:
-            self.hardware = build_hardware(self.model, hw_cfg)
+        self.model = RobotModel.load(load_section('robot.yaml', 'robot', '~robot'))
+        self.hardware = self._build_hardware()
         self.manager = Manager(self.model, self.hardware, self.manager_cfg)
         self.wall_start = None  # the first cycle's wall time: a run's real-time factor is the loop's
         self.controller = self.manager.controller
@@ -71,17 +62,7 @@ class ManagerNode:
         self.frame_id = self.ros_cfg['frame_id']
         self.imu_frame = self.ros_cfg['imu_frame_id']
         self.timeout = float(self.ros_cfg['command_timeout'])
-        self.pub = {
-            'present': self._publisher(topics['present_joint_states'], JointState),
-            'goal': self._publisher(topics['goal_joint_states'], JointState),
-            'joint_states': self._publisher(topics['joint_states'], JointState),
-            'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10,
-                                       latch=True),
-            'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
-            'imu': self._publisher(topics['imu'], conv.Imu),
-            'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
-        }
-        self.clock_pub = self._publisher(topics['clock'], Clock) if self.lockstep else None
+        self._advertise(topics)
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
         self.truth = TruthPublisher(self, load_section('evaluation.yaml', 'evaluation', '~evaluation'))
@@ -98,6 +79,32 @@ class ManagerNode:
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
                     % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
                        list(self.controller.modules)))
+
+    def _build_hardware(self):
+        """The simulated hardware (config/hardware.yaml, ~hardware over it), in a process of its
+        own unless ``manager.hardware_process`` is false."""
+        hw_cfg = load_hardware_config(rospy.get_param('~hardware', {}))
+        hw_cfg['world']['gui'] = bool(private('gui', hw_cfg['world'].get('gui', False)))
+        if not self.manager_cfg.get('hardware_process', True):
+            return build_hardware(self.model, hw_cfg)
+        if not self.manager_cfg.get('realtime', False):
+            # lockstep: the manager waits for the physics anyway; no reason to slow it down
+            hw_cfg.setdefault('process', {})['nice'] = 0
+        return build_hardware_process(self.model, hw_cfg)
+
+    def _advertise(self, topics):
+        """The ROBOTIS topics the node publishes (and /clock in lockstep)."""
+        self.pub = {
+            'present': self._publisher(topics['present_joint_states'], JointState),
+            'goal': self._publisher(topics['goal_joint_states'], JointState),
+            'joint_states': self._publisher(topics['joint_states'], JointState),
+            'modules': rospy.Publisher(topics['present_joint_ctrl_modules'], JointCtrlModule, queue_size=10,
+                                       latch=True),
+            'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
+            'imu': self._publisher(topics['imu'], conv.Imu),
+            'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
+        }
+        self.clock_pub = self._publisher(topics['clock'], Clock) if self.lockstep else None
 
     # ----------------------------------------------------------------- interface
     def _publisher(self, topic, msg_type):
