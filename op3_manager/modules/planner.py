@@ -29,7 +29,7 @@ class WalkGoal:
     yaw: float
 
 
-@dataclass
+@dataclass(frozen=True)
 class StepLimits:
     forward: float        # m per step, ahead of the support foot
     backward: float       # m per step, behind it
