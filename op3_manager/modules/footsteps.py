@@ -205,12 +205,30 @@ def _boxes_between(plan, times):
     return a, b, share
 
 
+def _centres(a, b, share):
+    share = share[:, None]
+    return (1.0 - share) * a[:, :2] + share * b[:, :2]
+
+
+def _half_sizes(a, b, share, half_sizes):
+    yaw = a[:, 2] + share * ((b[:, 2] - a[:, 2] + math.pi) % (2.0 * math.pi) - math.pi)
+    half_a, half_b = float(half_sizes[0]), float(half_sizes[1])
+    c, s = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
+    scale = np.minimum(1.0, np.minimum(half_a / (half_a * c + half_b * s), half_b / (half_a * s + half_b * c)))
+    return np.stack([scale * half_a, scale * half_b], axis=1)
+
+
 def sampled_zmp_reference(plan, delta, extra_samples, start=0):
     """The ZMP box centres at t = k delta for k = start .. duration / delta + extra_samples, (K, 2)
     (``GaitPlan.zmp_reference`` at each sample, computed for all of them at once)."""
-    a, b, share = _boxes_between(plan, _sample_times(plan, delta, extra_samples, start))
-    share = share[:, None]
-    return (1.0 - share) * a[:, :2] + share * b[:, :2]
+    return _centres(*_boxes_between(plan, _sample_times(plan, delta, extra_samples, start)))
+
+
+def sampled_zmp_boxes_and_centres(plan, delta, extra_samples, half_sizes, start=0):
+    """(centres, half sizes) of ``sampled_zmp_reference`` and ``sampled_zmp_boxes`` from one pass
+    over the plan (a re-planning walk needs both every phase)."""
+    between = _boxes_between(plan, _sample_times(plan, delta, extra_samples, start))
+    return _centres(*between), _half_sizes(*between, half_sizes)
 
 
 def inscribed_box(half_sizes, yaw):
@@ -229,12 +247,7 @@ def sampled_zmp_boxes(plan, delta, extra_samples, half_sizes, start=0):
     """The ZMP box half sizes (K, 2) on the same grid as ``sampled_zmp_reference``: each
     sample's box turned with the support foot (blended in double support), made axis-aligned
     by ``inscribed_box``."""
-    a, b, share = _boxes_between(plan, _sample_times(plan, delta, extra_samples, start))
-    yaw = a[:, 2] + share * ((b[:, 2] - a[:, 2] + math.pi) % (2.0 * math.pi) - math.pi)
-    half_a, half_b = float(half_sizes[0]), float(half_sizes[1])
-    c, s = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
-    scale = np.minimum(1.0, np.minimum(half_a / (half_a * c + half_b * s), half_b / (half_a * s + half_b * c)))
-    return np.stack([scale * half_a, scale * half_b], axis=1)
+    return _half_sizes(*_boxes_between(plan, _sample_times(plan, delta, extra_samples, start)), half_sizes)
 
 
 def discounted_tails(samples, decay):

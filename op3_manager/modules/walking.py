@@ -31,7 +31,7 @@ from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelStat
 from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
-                                           sampled_zmp_boxes, sampled_zmp_reference, straight_plan)
+                                           sampled_zmp_boxes_and_centres, straight_plan)
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
@@ -346,8 +346,8 @@ class WalkingModule(MotionModule):
         """The plan's ZMP references on the MPC's sample grid from cycle ``start`` on, and their
         anticipative tails."""
         self.walk.sample_base = int(start)
-        self.walk.zmp_samples = sampled_zmp_reference(self.plan, self.control_cycle, self.horizon + 1, start)
-        self.walk.zmp_half = sampled_zmp_boxes(self.plan, self.control_cycle, self.horizon + 1, self.box, start)
+        self.walk.zmp_samples, self.walk.zmp_half = sampled_zmp_boxes_and_centres(
+            self.plan, self.control_cycle, self.horizon + 1, self.box, start)
         self.walk.zmp_tails = discounted_tails(self.walk.zmp_samples, self.decay)
 
     # ----------------------------------------------------------------- walking by velocity
