@@ -98,6 +98,7 @@ class GaitPlan:
             phases.append(Phase('ds', t, self.t_initial_ds, middle, next_support=feet[support_side]))
             t += self.t_initial_ds
             first = 0
+            zmp_side = support_side       # the foot the ZMP is on at t
         else:
             ss = earlier._single_support(keep - 1)
             phases = earlier.phases[:ss.index + 1]
@@ -110,6 +111,7 @@ class GaitPlan:
                                     step_index=keep - 1, index=len(phases)))
             t = phases[-1].end
             first = keep
+            zmp_side = support_side if keep < len(self.steps) else ss.support.side
         self._ss_index = list(earlier._ss_index[:first]) if earlier is not None else []
         for i in range(first, len(self.steps)):
             target = self.steps[i]
@@ -127,9 +129,12 @@ class GaitPlan:
             if not last:
                 phases.append(Phase('ds', t, self.t_ds, support, next_support=target, step_index=i, index=len(phases)))
                 t += self.t_ds
+                zmp_side = swing_side
             support_side = swing_side
+        # the final double support moves the ZMP from the foot it is on (the last single support's)
+        # to between the feet
         final_middle = _middle(feet['left'], feet['right'])
-        phases.append(Phase('ds', t, self.t_final_ds, feet[support_side if self.steps else self.first_support],
+        phases.append(Phase('ds', t, self.t_final_ds, feet[zmp_side],
                             next_support=final_middle, step_index=-1, index=len(phases)))
         self.final_left, self.final_right = feet['left'], feet['right']
         self._ends = [phase.end for phase in phases]
