@@ -1,109 +1,184 @@
-"""Benchmark: the two IS-MPC QPs per cycle along the seed's walk, with proxsuite (warm-started,
-as the walking module runs it), OSQP and PIQP side by side on the same problems; and the
-walking module's whole cycle (kinematics + MPC + kinematic control) on the physics.
-Targets: MPC p50 under 0.2 ms (both axes); whole cycle p99 under 2 ms."""
+"""Benchmark: the IS-MPC of both axes per cycle along the seed's walk, as the walking module runs it
+(lip_mpc.LipMpc: the ZMP blocked, the primal-dual active set of box_qp.py, proxsuite when it does
+not settle), and on the same problems proxsuite (dense, warm-started, both axes one QP), OSQP and
+PIQP; and, for the record, the unblocked problem (100 ZMP samples per axis, proxsuite per axis) the
+walking module solved before. Targets: both axes p50 <= 60 us, p99 <= 150 us, >= 4x faster than
+OSQP on the same problems (p50 over p50)."""
 import math
 import time
 
 import numpy as np
 import osqp
 import piqp
+import proxsuite
 import scipy.sparse as sp
 
 from common import percentiles_us, write_result
 from op3_manager import config as cfg
-from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
-from op3_manager.modules.lip_mpc import AxisMpc, LipModel
+from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_boxes_and_centres, straight_plan
+from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.walking_params import WalkingParams
 
 DELTA = 0.008
+EPS = 1e-9
 
 
-def problems(walk):
+def walk_data(walk):
     plan = straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475),
                          WalkingParams.from_config(walk))
     lip = LipModel(walk['lip_height'], walk['gravity'], DELTA)
     n = walk['horizon']
-    samples = sampled_zmp_reference(plan, DELTA, n + 1)
+    samples, half = sampled_zmp_boxes_and_centres(plan, DELTA, n + 1, np.asarray(walk['zmp_box']))
     tails = discounted_tails(samples, math.exp(-lip.eta * DELTA))
-    box = np.asarray(walk['zmp_box'])
-    return plan, lip, n, samples, tails, box
+    return plan, lip, n, samples, half, tails
 
 
-def run_proxsuite(walk):
-    plan, lip, n, samples, tails, box = problems(walk)
-    mpcs = [AxisMpc(lip, n, walk['beta']) for _ in range(2)]
-    states, last = [np.zeros(2), np.zeros(2)], np.zeros(2)
+def run_walking_mpc(walk, passes=2):
+    """The walk's cycles solved by LipMpc (the MPC's own prediction as its state), ``passes``
+    times with one solver: the first pass meets every working set for the first time."""
+    plan, lip, n, samples, half, tails = walk_data(walk)
+    mpc = LipMpc(lip, n, walk['mpc_block'], walk['beta'])
     times, recorded = [], []
-    for k in range(int(plan.duration / DELTA)):
-        refs = samples[k:k + n]
-        t0 = time.perf_counter()
-        for axis in range(2):
-            z = mpcs[axis].solve(states[axis], last[axis], refs[:, axis], refs[:, axis] - box[axis],
-                                 refs[:, axis] + box[axis], tails[k + n, axis])
-            recorded.append(mpcs[axis].problem(states[axis], last[axis], refs[:, axis], refs[:, axis] - box[axis],
-                                               refs[:, axis] + box[axis], tails[k + n, axis]) + (z,))
-            states[axis] = lip.step(states[axis], z[0])
-            last[axis] = z[0]
-        times.append(time.perf_counter() - t0)
-    return times, recorded, mpcs[0].hessian
+    for _ in range(passes):
+        states, last, pass_times = [np.zeros(2), np.zeros(2)], np.zeros(2), []
+        for k in range(int(plan.duration / DELTA)):
+            refs, box, tail = samples[k:k + n], half[k:k + n], tails[k + n]
+            t0 = time.perf_counter()
+            u = mpc.solve(states, last, refs, box, tail)
+            pass_times.append(time.perf_counter() - t0)
+            if not recorded or len(recorded) < int(plan.duration / DELTA):
+                recorded.append(mpc.problem(states, last, refs, box, tail) + (u.copy(),))
+            states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
+            last = u[:, 0].copy()
+        times.append(pass_times)
+    return times, recorded, mpc
 
 
-def run_osqp(recorded, hessian):
+def joint(mpc):
+    """Both axes as one QP: H, A block diagonal."""
+    return np.kron(np.eye(2), mpc.hessian), np.kron(np.eye(2), mpc.stability_row[None, :])
+
+
+def run_proxsuite(recorded, mpc):
+    hessian, equality = joint(mpc)
     n = hessian.shape[0]
-    p = sp.csc_matrix(np.triu(hessian))
-    g, a, b, lo, hi, _ = recorded[0]
-    constraints = sp.csc_matrix(np.vstack([a, np.eye(n)]))
-    solver = osqp.OSQP()
-    solver.setup(P=p, q=g, A=constraints, l=np.concatenate([b, lo]), u=np.concatenate([b, hi]), verbose=False,
-                 eps_abs=1e-9, eps_rel=1e-9, polishing=True, warm_starting=True, max_iter=20000)
+    qp = proxsuite.proxqp.dense.QP(n, 2, n)
+    qp.settings.eps_abs, qp.settings.eps_rel, qp.settings.verbose = EPS, 0.0, False
+    qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+    g, b, lo, hi, _ = recorded[0]
+    qp.init(hessian, g.ravel(), equality, b.ravel(), np.eye(n), lo.ravel(), hi.ravel())
+    qp.solve()
     times, diffs = [], []
-    for g, a, b, lo, hi, z_ref in recorded:
-        solver.update(q=g, l=np.concatenate([b, lo]), u=np.concatenate([b, hi]))
+    for g, b, lo, hi, u in recorded:
+        t0 = time.perf_counter()
+        qp.update(g=g.ravel(), b=b.ravel(), l=lo.ravel(), u=hi.ravel())
+        qp.solve()
+        x = np.array(qp.results.x)
+        times.append(time.perf_counter() - t0)
+        diffs.append(np.abs(x - u.ravel()).max())
+    qp = None
+    return times, diffs
+
+
+def run_osqp(recorded, mpc):
+    hessian, equality = joint(mpc)
+    n = hessian.shape[0]
+    g, b, lo, hi, _ = recorded[0]
+    solver = osqp.OSQP()
+    solver.setup(P=sp.csc_matrix(np.triu(hessian)), q=g.ravel(), A=sp.csc_matrix(np.vstack([equality, np.eye(n)])),
+                 l=np.concatenate([b.ravel(), lo.ravel()]), u=np.concatenate([b.ravel(), hi.ravel()]), verbose=False,
+                 eps_abs=EPS, eps_rel=EPS, polishing=True, warm_starting=True, max_iter=20000)
+    times, diffs = [], []
+    for g, b, lo, hi, u in recorded:
+        solver.update(q=g.ravel(), l=np.concatenate([b.ravel(), lo.ravel()]), u=np.concatenate([b.ravel(), hi.ravel()]))
         t0 = time.perf_counter()
         result = solver.solve()
         times.append(time.perf_counter() - t0)
-        diffs.append(np.abs(result.x - z_ref).max())
+        diffs.append(np.abs(result.x - u.ravel()).max())
     return times, diffs
 
 
-def run_piqp(recorded, hessian):
-    times, diffs = [], []
+def run_piqp(recorded, mpc):
+    hessian, equality = joint(mpc)
     solver = piqp.DenseSolver()
-    solver.settings.eps_abs = 1e-9
+    solver.settings.eps_abs = EPS
     solver.settings.eps_rel = 1e-10
-    g, a, b, lo, hi, _ = recorded[0]
-    solver.setup(hessian, g, a, b, None, None, None, lo, hi)
-    for g, a, b, lo, hi, z_ref in recorded:
-        solver.update(c=g, b=b, x_l=lo, x_u=hi)
+    g, b, lo, hi, _ = recorded[0]
+    solver.setup(hessian, g.ravel(), equality, b.ravel(), None, None, None, lo.ravel(), hi.ravel())
+    times, diffs = [], []
+    for g, b, lo, hi, u in recorded:
+        solver.update(c=g.ravel(), b=b.ravel(), x_l=lo.ravel(), x_u=hi.ravel())
         t0 = time.perf_counter()
         solver.solve()
         times.append(time.perf_counter() - t0)
-        diffs.append(np.abs(np.array(solver.result.x) - z_ref).max())
+        diffs.append(np.abs(np.array(solver.result.x) - u.ravel()).max())
     return times, diffs
 
 
-def pairs(times):
-    """Per-cycle time of both axes from per-QP times."""
-    a = np.asarray(times)
-    return a[0::2] + a[1::2]
+def run_unblocked(walk):
+    """The problem before move blocking: 100 ZMP samples per axis, one proxsuite QP each."""
+    plan, lip, n, samples, half, tails = walk_data(walk)
+    decay = math.exp(-lip.eta * DELTA)
+    row = ((1.0 - decay) * decay ** np.arange(n))[None, :]
+    diff = np.eye(n) - np.eye(n, k=-1)
+    hessian = 2.0 * (np.eye(n) + walk['beta'] * diff.T @ diff)
+    qps = []
+    for _ in range(2):
+        qp = proxsuite.proxqp.dense.QP(n, 1, n)
+        qp.settings.eps_abs, qp.settings.eps_rel, qp.settings.verbose = EPS, 0.0, False
+        qp.settings.max_iter, qp.settings.max_iter_in = 200, 50
+        qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        qps.append(qp)
+    states, last, times, ready = [np.zeros(2), np.zeros(2)], np.zeros(2), [], False
+    for k in range(int(plan.duration / DELTA)):
+        refs, box = samples[k:k + n], half[k:k + n]
+        t0 = time.perf_counter()
+        for axis in range(2):
+            g = -2.0 * refs[:, axis]
+            g[0] -= 2.0 * walk['beta'] * last[axis]
+            b = np.array([lip.divergent(states[axis]) - decay ** n * tails[k + n, axis]])
+            lo, hi = refs[:, axis] - box[:, axis], refs[:, axis] + box[:, axis]
+            if ready:
+                qps[axis].update(g=g, b=b, l=lo, u=hi)
+            else:
+                qps[axis].init(hessian, g, row, b, np.eye(n), lo, hi)
+            qps[axis].solve()
+            z0 = qps[axis].results.x[0]
+            states[axis] = lip.step(states[axis], z0)
+            last[axis] = z0
+        ready = True
+        times.append(time.perf_counter() - t0)
+    qps = None
+    return times
 
 
 def main():
     walk = cfg.load_yaml('walking.yaml')['walking']
-    prox_times, recorded, hessian = run_proxsuite(walk)
-    osqp_times, osqp_diff = run_osqp(recorded, hessian)
-    piqp_times, piqp_diff = run_piqp(recorded, hessian)
+    (first, second), recorded, mpc = run_walking_mpc(walk)
+    prox_times, prox_diff = run_proxsuite(recorded, mpc)
+    osqp_times, osqp_diff = run_osqp(recorded, mpc)
+    piqp_times, piqp_diff = run_piqp(recorded, mpc)
+    ours = percentiles_us(first)
+    osqp_stats = percentiles_us(osqp_times)
     result = {
-        'qps_per_cycle': 2, 'horizon': walk['horizon'], 'cycles': len(prox_times),
-        'proxsuite_warm_started_both_axes': percentiles_us(prox_times),
-        'osqp_warm_started_both_axes': percentiles_us(pairs(osqp_times)),
-        'osqp_max_difference_to_proxsuite': float(max(osqp_diff)),
-        'piqp_both_axes': percentiles_us(pairs(piqp_times)),
-        'piqp_max_difference_to_proxsuite': float(max(piqp_diff)),
-        'target_p50_us': 200.0,
+        'horizon_cycles': walk['horizon'], 'zmp_blocks_per_axis': mpc.blocks, 'cycles': len(first),
+        'both_axes_first_walk': ours,
+        'both_axes_same_walk_again': percentiles_us(second),
+        'fallbacks_to_proxsuite': mpc.fallbacks,
+        'working_sets_met': len(mpc.active_set._single),
+        'proxsuite_both_axes': percentiles_us(prox_times),
+        'proxsuite_max_difference': float(max(prox_diff)),
+        'osqp_both_axes': osqp_stats,
+        'osqp_max_difference': float(max(osqp_diff)),
+        'piqp_both_axes': percentiles_us(piqp_times),
+        'piqp_max_difference': float(max(piqp_diff)),
+        'unblocked_proxsuite_both_axes': percentiles_us(run_unblocked(walk)),
+        'faster_than_osqp_p50': osqp_stats['p50_us'] / ours['p50_us'],
+        'target_p50_us': 60.0, 'target_p99_us': 150.0, 'target_faster_than_osqp': 4.0,
     }
-    result['meets_target'] = result['proxsuite_warm_started_both_axes']['p50_us'] < 200.0
+    mpc.close()
+    result['meets_target'] = (ours['p50_us'] <= 60.0 and ours['p99_us'] <= 150.0
+                              and result['faster_than_osqp_p50'] >= 4.0)
     write_result('mpc', result)
 
 

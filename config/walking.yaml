@@ -32,7 +32,8 @@ posture:
 walking:
   lip_height: 0.231          # m, CoM height of the LIP (eta = sqrt(g / h))
   gravity: 9.81
-  horizon: 100               # MPC samples of one control cycle (0.8 s)
+  horizon: 100               # MPC horizon in control cycles (0.8 s)
+  mpc_block: 5               # cycles of each ZMP block after the first: 21 ZMP values an axis (lip_mpc.py)
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
   mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; docs/design-notes.md) or
@@ -54,7 +55,7 @@ walking:
   first_support: right       # the left foot swings first
   swing_height: 0.032        # m
   swing_lead: 0.0            # s: the swing's horizontal motion ends this much before touch-down
-  mpc_max_iter: 200          # proxsuite iterations (outer) per solve: a bound for the 8 ms cycle
+  mpc_max_iter: 200          # proxsuite iterations (outer) when the active set does not settle: a bound for the 8 ms cycle
   mpc_max_iter_inner: 50
   landing_measure_at: 0.5    # odometry places a landed sole through the leg chain until this fraction of the double support
   footstep_feedback: planned   # the controller's feet: the plan's, or 'measured' (odometry's landings; docs/walking.md)

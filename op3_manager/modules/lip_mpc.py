@@ -1,18 +1,24 @@
-"""IS-MPC on the linear inverted pendulum, one axis at a time (Scianca et al., T-RO 2020).
+"""IS-MPC on the linear inverted pendulum, both axes (Scianca et al., T-RO 2020).
 
-LIP: x'' = eta^2 (x - z), eta^2 = g / h, the ZMP z held constant over each sample delta.
-Decision variables: the N ZMP samples Z of the horizon. Cost: ||Z - Z_ref||^2 + beta ||dZ||^2
-(dZ the sample-to-sample differences, the first taken from the last applied ZMP). Constraints:
-z_min <= Z <= z_max (the support polygon's box along this axis) and the stability
-(boundedness) equality: the divergent component x_u = x + x'/eta at the end of the horizon
-equals what the reference ZMP beyond the horizon would keep bounded (the anticipative tail),
-  x_u(N) = sum_i (1 - e^(-eta delta)) e^(-eta delta i) z_ref(N + i),
-which is the exact zero-order-hold form of eta delta sum_i e^(-eta delta i) z_ref(N + i).
-One proxsuite dense QP per axis, built once and warm-started every cycle.
+LIP: x'' = eta^2 (x - z), eta^2 = g / h, the ZMP z held constant over each control cycle delta.
+Over the horizon of N cycles the ZMP is held constant over blocks of cycles (move blocking): the
+first block is the cycle about to be applied, the others ``block`` cycles each (the last one what
+is left), so N = 100 cycles (0.8 s) take 1 + 19 x 5 + 4 = 21 ZMP values per axis instead of 100.
+The problem is the cycle-grid IS-MPC restricted to such ZMP sequences Z = B u, u the block values:
+cost ||Z - Z_ref||^2 + beta ||dZ||^2 (dZ the cycle-to-cycle differences, the first taken from the
+last applied ZMP), so B' H B and B' g; every cycle of a block inside its box, so the block's box is
+the intersection of its cycles' boxes; the stability (boundedness) equality on the divergent
+component x_u = x + x'/eta at the end of the horizon,
+  x_u(N) = sum_i (1 - e^(-eta delta)) e^(-eta delta i) z_ref(N + i)   (the anticipative tail),
+its row summed over each block. The two axes share H and A (box_qp.BoxEqualityQp solves them
+together, exactly, by a primal-dual active set); a problem it does not settle goes to proxsuite
+(warm-started, bounded iterations: an uncapturable state's best iterate, reported unsolved).
 Units: metres, seconds.
 """
 import numpy as np
 import proxsuite
+
+from op3_manager.modules.box_qp import BoxEqualityQp
 
 
 class LipModel:
@@ -33,63 +39,133 @@ class LipModel:
         return state[0] + state[1] / self.eta
 
 
-class AxisMpc:
-    """The QP of one axis. ``solve(state, last_zmp, z_ref, z_min, z_max, tail)`` returns Z."""
+def horizon_blocks(horizon, block):
+    """The cycles of each ZMP block: the first cycle alone, then ``block`` cycles each, the last
+    block what is left of ``horizon``."""
+    sizes = [1]
+    while sum(sizes) < horizon:
+        sizes.append(min(int(block), horizon - sum(sizes)))
+    return sizes
 
-    def __init__(self, lip, horizon, beta, solver_eps=1e-9, max_iter=200, max_iter_inner=50):
+
+class LipMpc:
+    """The IS-MPC of both axes with a blocked ZMP. ``solve(states, last_zmp, z_ref, half, tails)``
+    returns the block values u (2, blocks) (x then y; u[:, 0] is the ZMP of the coming cycle)."""
+
+    def __init__(self, lip, horizon, block, beta, max_iter=200, max_iter_inner=50, solver_eps=1e-9):
         self.lip = lip
         self.n = int(horizon)
-        n = self.n
+        self.sizes = horizon_blocks(self.n, block)
+        self.blocks = len(self.sizes)
+        self.starts = np.cumsum([0] + self.sizes[:-1])
+        n, nb = self.n, self.blocks
+        blocking = np.zeros((n, nb))
+        for j, (start, size) in enumerate(zip(self.starts, self.sizes)):
+            blocking[start:start + size, j] = 1.0
+        self.blocking = blocking
         decay = np.exp(-lip.eta * lip.delta)
         # x_u(N) = e^{eta delta N} x_u(0) - (e^{eta delta} - 1) sum_j e^{eta delta (N-1-j)} z_j; divided by
         # e^{eta delta N} for conditioning: sum_j (1 - decay) decay^j z_j = x_u(0) - decay^N x_u(N)
-        self.stability_row = (1.0 - decay) * decay ** np.arange(n)
+        self.stability_row = ((1.0 - decay) * decay ** np.arange(n)) @ blocking
         self.decay_n = decay ** n
         diff = np.eye(n) - np.eye(n, k=-1)
         self.beta = float(beta)
-        self.hessian = 2.0 * (np.eye(n) + self.beta * diff.T @ diff)
-        self.qp = proxsuite.proxqp.dense.QP(n, 1, n)
-        self.qp.settings.eps_abs = solver_eps
-        self.qp.settings.eps_rel = 0.0
-        self.qp.settings.verbose = False
-        # a real-time bound: an infeasible problem (a state the box cannot capture) must not
-        # run for seconds; its best iterate is used and the status says so
-        self.qp.settings.max_iter = int(max_iter)
-        self.qp.settings.max_iter_in = int(max_iter_inner)
-        self.qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        self._initialised = False
-        self.last_solution = None
+        self.hessian = blocking.T @ (2.0 * (np.eye(n) + self.beta * diff.T @ diff)) @ blocking
+        self.active_set = BoxEqualityQp(self.hessian, self.stability_row[None, :], copies=2)
+        self.fallback = proxsuite.proxqp.dense.QP(2 * nb, 2, 2 * nb)
+        settings = self.fallback.settings
+        settings.eps_abs = solver_eps
+        settings.eps_rel = 0.0
+        settings.verbose = False
+        # a real-time bound: an infeasible problem (a state the box cannot capture) must not run
+        # for seconds; its best iterate is used and the status says so
+        settings.max_iter = int(max_iter)
+        settings.max_iter_in = int(max_iter_inner)
+        settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        self._fallback_ready = False
+        # a state the box cannot capture: the stability equality as a penalty of this weight
+        # (per m^2 of x_u's miss, against the cost's O(1e3) per m^2 of ZMP), so that the ZMP
+        # applied stays in its box and misses the stability constraint the least
+        self.soft_weight = 1e7
+        self.soft = proxsuite.proxqp.dense.QP(2 * nb, 0, 2 * nb)
+        self.soft.settings.eps_abs = solver_eps
+        self.soft.settings.eps_rel = 0.0
+        self.soft.settings.verbose = False
+        self.soft.settings.max_iter = int(max_iter)
+        self.soft.settings.max_iter_in = int(max_iter_inner)
+        self._soft_ready = False
+        self.solved, self.status, self.fallbacks = True, 'solved', 0
 
-    def problem(self, state, last_zmp, z_ref, z_min, z_max, tail):
-        """The QP's vectors: g, (A, b) of the stability constraint, box (l, u)."""
-        g = -2.0 * np.asarray(z_ref, dtype=float)
-        g[0] -= 2.0 * self.beta * last_zmp
-        b = np.array([self.lip.divergent(state) - self.decay_n * tail])
-        return g, self.stability_row[None, :], b, np.asarray(z_min, dtype=float), np.asarray(z_max, dtype=float)
+    def problem(self, states, last_zmp, z_ref, half, tails):
+        """The blocked QP's data, per axis (rows x, y): g (2, blocks), b (2, 1), box (lo, hi)
+        (2, blocks). ``z_ref``, ``half`` (N, 2): the cycles' box centres and half sizes;
+        ``states``: (x, xdot) per axis; ``tails`` (2,): the anticipative tails at N."""
+        g = np.add.reduceat(z_ref, self.starts, axis=0).T * -2.0
+        g[:, 0] -= 2.0 * self.beta * np.asarray(last_zmp, dtype=float)
+        lo = np.maximum.reduceat(z_ref - half, self.starts, axis=0).T
+        hi = np.minimum.reduceat(z_ref + half, self.starts, axis=0).T
+        if (lo > hi).any():   # the reference leaves a block's first boxes before it ends: the span between
+            lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        eta = self.lip.eta
+        b = np.array([[states[axis][0] + states[axis][1] / eta - self.decay_n * tails[axis]] for axis in range(2)])
+        return g, b, lo, hi
 
-    def solve(self, state, last_zmp, z_ref, z_min, z_max, tail):
-        g, a, b, lo, hi = self.problem(state, last_zmp, z_ref, z_min, z_max, tail)
-        if not self._initialised:
-            self.qp.init(self.hessian, g, a, b, np.eye(self.n), lo, hi)
-            self._initialised = True
+    def solve(self, states, last_zmp, z_ref, half, tails):
+        g, b, lo, hi = self.problem(states, last_zmp, z_ref, half, tails)
+        u = self.active_set.solve(g, b, lo, hi)
+        if u is not None:
+            self.solved, self.status = True, 'solved'
+            return u
+        self.fallbacks += 1
+        nb = self.blocks
+        if not self._fallback_ready:
+            hessian = np.kron(np.eye(2), self.hessian)
+            equality = np.kron(np.eye(2), self.stability_row[None, :])
+            self.fallback.init(hessian, g.ravel(), equality, b.ravel(), np.eye(2 * nb), lo.ravel(), hi.ravel())
+            self._fallback_ready = True
         else:
-            self.qp.update(g=g, b=b, l=lo, u=hi)
-        self.qp.solve()
-        self.last_solution = np.array(self.qp.results.x)
-        self.status = self.qp.results.info.status
-        self.solved = self.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
-        return self.last_solution
+            self.fallback.update(g=g.ravel(), b=b.ravel(), l=lo.ravel(), u=hi.ravel())
+        self.fallback.solve()
+        u = np.array(self.fallback.results.x).reshape(2, nb)
+        status = self.fallback.results.info.status
+        self.solved = status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+        self.status = str(status).rsplit('.', 1)[-1]
+        if not self.solved:
+            u = self._soft_solve(g, b, lo, hi)
+            self.status += ', the stability constraint relaxed'
+        self.active_set.restart(u)
+        return u
+
+    def _soft_solve(self, g, b, lo, hi):
+        """The box QP with the stability equality as a penalty: the ZMP inside its box that
+        misses the equality the least (an uncapturable state's best answer)."""
+        row, w = self.stability_row, self.soft_weight
+        hessian = np.kron(np.eye(2), self.hessian + w * np.outer(row, row))
+        g_soft = (g - w * b * row[None, :]).ravel()
+        if not self._soft_ready:
+            self.soft.init(hessian, g_soft, None, None, np.eye(2 * self.blocks), lo.ravel(), hi.ravel())
+            self._soft_ready = True
+        else:
+            self.soft.update(g=g_soft, l=lo.ravel(), u=hi.ravel())
+        self.soft.solve()
+        return np.clip(np.array(self.soft.results.x).reshape(2, self.blocks), lo, hi)
+
+    def zmp_sequence(self, u):
+        """The cycle-grid ZMP (N, 2) of block values u (2, blocks)."""
+        return (self.blocking @ u.T)
+
+    def stability_residual(self, states, tails, u):
+        """|x_u(N) - tail| per axis (scaled as the constraint) of block values u (2, blocks)."""
+        eta = self.lip.eta
+        return np.array([abs(float(self.stability_row @ u[axis]) - (states[axis][0] + states[axis][1] / eta
+                                                                     - self.decay_n * tails[axis]))
+                         for axis in range(2)])
 
     def close(self):
-        """Drop the solver and the last status (both compiled objects): a QP still referenced
-        when the interpreter ends is reported as a leak by its bindings."""
-        self.qp = None
-        self.status = None
-        self._initialised = False
-
-    def stability_residual(self, state, tail, zmp):
-        """|x_u(N) - tail| (scaled as the constraint) for a ZMP sequence."""
-        return abs(float(self.stability_row @ zmp) - (self.lip.divergent(state) - self.decay_n * tail))
+        """Drop the fallback solver (a compiled object): a QP still referenced when the interpreter
+        ends is reported as a leak by its bindings."""
+        self.fallback = self.soft = None
+        self._fallback_ready = self._soft_ready = False
 
 
 def anticipative_tail(z_ref_beyond, decay):

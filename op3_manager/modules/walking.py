@@ -6,7 +6,7 @@ walk. Footsteps, ZMP and CoM references are expressed there; the kinematic contr
 in the support sole's frame, using the support foot's odom pose. Units: m, rad, s.
 
 Each cycle: the ZMP box of the horizon from the plan (the support foot's box in single support,
-moving between the feet in double support), one IS-MPC QP per axis (lip_mpc.py), the LIP
+moving between the feet in double support), the IS-MPC of both axes (lip_mpc.py), the LIP
 integrated over one sample with the first ZMP -> the CoM reference (position, velocity); the
 swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms swing at the
 gait frequency, opposite to the legs.
@@ -35,7 +35,7 @@ from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tai
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
-from op3_manager.modules.lip_mpc import AxisMpc, LipModel
+from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
@@ -105,6 +105,7 @@ class WalkingModule(MotionModule):
         # odometry's feet: side -> 4x4 odom pose of each sole, each landing measured (leg chain and
         # IMU yaw) whatever feet the controller works from; kept from walk to walk
         self.odom = None              # LegOdometry (initialize), kept from walk to walk
+        self.mpc = None               # LipMpc (initialize)
         self._pending_plan = None
         self._start_requested = False
         self._stop_requested = False
@@ -121,8 +122,8 @@ class WalkingModule(MotionModule):
         p = self.p
         self.lip = LipModel(p.lip_height, p.gravity, self.control_cycle)
         self.horizon = p.horizon
-        self.mpc = [AxisMpc(self.lip, self.horizon, p.beta, max_iter=p.mpc_max_iter,
-                            max_iter_inner=p.mpc_max_iter_inner) for _ in range(2)]
+        self.mpc = LipMpc(self.lip, self.horizon, p.mpc_block, p.beta, max_iter=p.mpc_max_iter,
+                          max_iter_inner=p.mpc_max_iter_inner)
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
@@ -150,10 +151,10 @@ class WalkingModule(MotionModule):
         self.odom.reset(settle_calls)
 
     def close(self):
-        """Free the two QP solvers (compiled objects) before the interpreter ends."""
-        for mpc in self.mpc:
-            mpc.close()
-        self.mpc = []
+        """Free the QP solver (a compiled object) before the interpreter ends."""
+        if self.mpc is not None:
+            self.mpc.close()
+        self.mpc = None
 
     # ----------------------------------------------------------------- interface
     def handle_command(self, command):
@@ -437,18 +438,15 @@ class WalkingModule(MotionModule):
         k = min(self.walk.cycle - self.walk.sample_base, len(self.walk.zmp_samples) - n - 1)
         refs = self.walk.zmp_samples[k:k + n]
         half = self.walk.zmp_half[k:k + n]
-        zmp0 = np.zeros(2)
+        u = self.mpc.solve(self.walk.lip_state, self.walk.last_zmp, refs, half, self.walk.zmp_tails[k + n])
+        zmp0 = u[:, 0].copy()
         for axis in range(2):
-            z = self.mpc[axis].solve(self.walk.lip_state[axis], self.walk.last_zmp[axis], refs[:, axis],
-                                     refs[:, axis] - half[:, axis], refs[:, axis] + half[:, axis],
-                                     self.walk.zmp_tails[k + n, axis])
-            zmp0[axis] = z[0]
-            self.walk.lip_state[axis] = self.lip.step(self.walk.lip_state[axis], z[0])
-            if not self.mpc[axis].solved:
-                self.walk.unsolved += 1
-                if self.walk.unsolved == 1 or self.walk.unsolved % 125 == 0:
-                    self.publish_status(STATUS_WARN, 'walking: the %s-axis MPC is not solved (%s), %d times so far'
-                                        % ('xy'[axis], self.mpc[axis].status, self.walk.unsolved))
+            self.walk.lip_state[axis] = self.lip.step(self.walk.lip_state[axis], zmp0[axis])
+        if not self.mpc.solved:
+            self.walk.unsolved += 1
+            if self.walk.unsolved == 1 or self.walk.unsolved % 125 == 0:
+                self.publish_status(STATUS_WARN, 'walking: the MPC is not solved (%s), %d times so far'
+                                    % (self.mpc.status, self.walk.unsolved))
         self.walk.last_zmp = zmp0
         return zmp0, refs[0]
 

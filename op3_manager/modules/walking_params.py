@@ -26,7 +26,8 @@ class GyroDampingParams:
 class WalkingParams:
     lip_height: float               # m, the LIP's CoM height
     gravity: float                  # m/s^2
-    horizon: int                    # MPC samples (of one control cycle each)
+    horizon: int                    # MPC horizon in control cycles
+    mpc_block: int                  # control cycles of each ZMP block after the first (move blocking)
     beta: float                     # weight of the ZMP rate in the MPC's cost
     zmp_box: tuple                  # m, half sizes (x, y) of the ZMP box around the foot's centre
     mpc_state: str                  # prediction, measured or estimated
@@ -45,7 +46,7 @@ class WalkingParams:
     first_support: str              # 'left' or 'right'
     swing_height: float             # m
     swing_lead: float               # s, the swing's horizontal motion ends this much before touch-down
-    mpc_max_iter: int               # proxsuite iterations (outer) per solve
+    mpc_max_iter: int               # proxsuite iterations (outer) per fallback solve
     mpc_max_iter_inner: int
     landing_measure_at: float       # share of the double support at which a landing is measured
     footstep_feedback: str          # planned or measured
@@ -63,7 +64,7 @@ class WalkingParams:
                      't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',
                      'landing_measure_at', 'settle_time'):
             v[name] = float(v[name])
-        for name in ('horizon', 'steps_in_place', 'steps_forward', 'mpc_max_iter', 'mpc_max_iter_inner'):
+        for name in ('horizon', 'mpc_block', 'steps_in_place', 'steps_forward', 'mpc_max_iter', 'mpc_max_iter_inner'):
             v[name] = int(v[name])
         v['closing_step'] = bool(v['closing_step'])
         v['zmp_box'] = tuple(float(x) for x in v['zmp_box'])

@@ -6,8 +6,9 @@ import piqp
 import pytest
 
 from op3_manager import config as cfg
-from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_reference, straight_plan
-from op3_manager.modules.lip_mpc import AxisMpc, LipModel, anticipative_tail
+from op3_manager.modules.footsteps import (Footstep, discounted_tails, sampled_zmp_boxes_and_centres,
+                                          sampled_zmp_reference, straight_plan)
+from op3_manager.modules.lip_mpc import LipModel, LipMpc, anticipative_tail, horizon_blocks
 from op3_manager.modules.swing import swing_height_profile, swing_pose
 from op3_manager.modules.trajectory import cubic_blend, minimum_jerk
 from op3_manager.modules.walking_params import WalkingParams
@@ -55,54 +56,76 @@ def test_plan_of_the_seed(plan):
 
 
 def walk_problems(plan, lip):
-    """Every cycle's QP of a walk along the plan (the MPC's own prediction as its state)."""
+    """Every cycle's (z_ref, half sizes, tails) of a walk along the plan, both axes."""
     n = WALK['horizon']
-    samples = sampled_zmp_reference(plan, DELTA, n + 1)
+    samples, half = sampled_zmp_boxes_and_centres(plan, DELTA, n + 1, np.asarray(WALK['zmp_box']))
     tails = discounted_tails(samples, math.exp(-lip.eta * DELTA))
-    box = WALK['zmp_box'][0]
     for k in range(int(plan.duration / DELTA)):
-        refs = samples[k:k + n, 0]
-        yield refs, refs - box, refs + box, tails[k + n, 0]
+        yield samples[k:k + n], half[k:k + n], tails[k + n]
 
 
-def solve_independently(mpc, state, last_zmp, refs, lo, hi, tail):
-    """The same QP through PIQP (interior point), to a tight tolerance."""
-    g, a, b, lo, hi = mpc.problem(state, last_zmp, refs, lo, hi, tail)
-    solver = piqp.DenseSolver()
-    solver.settings.eps_abs = 1e-11
-    solver.settings.eps_rel = 1e-12
-    solver.setup(mpc.hessian, g, a, b, None, None, None, lo, hi)
-    assert solver.solve() == piqp.PIQP_SOLVED
-    return np.array(solver.result.x)
+def make_mpc(lip):
+    return LipMpc(lip, WALK['horizon'], WALK['mpc_block'], WALK['beta'])
+
+
+def solve_independently(mpc, states, last_zmp, refs, half, tails):
+    """The same blocked QP of each axis through PIQP (interior point), to a tight tolerance."""
+    g, b, lo, hi = mpc.problem(states, last_zmp, refs, half, tails)
+    u = np.empty_like(g)
+    for axis in range(2):
+        solver = piqp.DenseSolver()
+        solver.settings.eps_abs = 1e-11
+        solver.settings.eps_rel = 1e-12
+        solver.setup(mpc.hessian, g[axis], mpc.stability_row[None, :], b[axis], None, None, None, lo[axis], hi[axis])
+        assert solver.solve() == piqp.PIQP_SOLVED
+        u[axis] = solver.result.x
+    return u
+
+
+def test_the_horizon_in_blocks():
+    assert horizon_blocks(100, 5) == [1] + [5] * 19 + [4]
+    assert horizon_blocks(100, 1) == [1] * 100
+    assert sum(horizon_blocks(101, 7)) == 101
 
 
 def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(plan, lip):
-    """Every cycle of the plan: solved, inside the ZMP box, the stability constraint met to
-    1e-9; every 40th cycle also matches PIQP to 1e-6."""
-    mpc = AxisMpc(lip, WALK['horizon'], WALK['beta'])
-    state, last = np.array([0.0, 0.0]), 0.0
+    """Every cycle of the plan: solved by the active set (no fallback), every cycle's ZMP inside
+    its box, the stability constraint met to 1e-9; every 20th cycle also matches PIQP to 1e-6."""
+    mpc = make_mpc(lip)
+    states, last = [np.zeros(2), np.zeros(2)], np.zeros(2)
     worst_residual, worst_difference, compared = 0.0, 0.0, 0
-    for k, (refs, lo, hi, tail) in enumerate(walk_problems(plan, lip)):
-        z = mpc.solve(state, last, refs, lo, hi, tail)
-        assert mpc.solved, k
-        worst_residual = max(worst_residual, mpc.stability_residual(state, tail, z))
-        assert np.all(z >= lo - 1e-9) and np.all(z <= hi + 1e-9)
-        if k % 40 == 0:
-            reference = solve_independently(mpc, state, last, refs, lo, hi, tail)
-            worst_difference = max(worst_difference, np.abs(z - reference).max())
+    for k, (refs, half, tails) in enumerate(walk_problems(plan, lip)):
+        u = mpc.solve(states, last, refs, half, tails)
+        assert mpc.solved and mpc.fallbacks == 0, k
+        worst_residual = max(worst_residual, mpc.stability_residual(states, tails, u).max())
+        z = mpc.zmp_sequence(u)
+        assert np.all(z >= refs - half - 1e-9) and np.all(z <= refs + half + 1e-9), k
+        if k % 20 == 0:
+            reference = solve_independently(mpc, states, last, refs, half, tails)
+            worst_difference = max(worst_difference, np.abs(u - reference).max())
             compared += 1
-        state, last = lip.step(state, z[0]), z[0]
-    assert compared > 20
+        states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
+        last = u[:, 0].copy()
+    assert compared > 40
     assert worst_difference < 1e-6
     assert worst_residual < 1e-9
-    assert abs(state[0] - 0.36) < 0.01 and abs(state[1]) < 0.05  # the CoM ends over the final feet
+    assert abs(states[0][0] - 0.36) < 0.01 and abs(states[1][0]) < 0.05  # the CoM ends over the final feet
 
 
 def test_an_uncapturable_state_is_reported_within_the_iteration_bound(plan, lip):
-    mpc = AxisMpc(lip, WALK['horizon'], WALK['beta'], max_iter=200)
-    refs, lo, hi, tail = next(walk_problems(plan, lip))
-    mpc.solve(np.array([0.0, 2.0]), 0.0, refs, lo, hi, tail)  # 2 m/s: no ZMP in the box stops that
-    assert not mpc.solved
+    mpc = make_mpc(lip)
+    refs, half, tails = next(walk_problems(plan, lip))
+    # 2 m/s: no ZMP in the box stops that
+    mpc.solve([np.array([0.0, 2.0]), np.zeros(2)], np.zeros(2), refs, half, tails)
+    assert not mpc.solved and mpc.fallbacks == 1
+
+
+def test_the_zmp_reference_never_jumps(plan):
+    """From cycle to cycle the reference moves at most as fast as a double support carries it
+    from one foot to the other (the final one once started from the foot just landed: a 9.4 cm jump)."""
+    samples = sampled_zmp_reference(plan, DELTA, 10)
+    fastest = math.hypot(0.06, 0.095) / WALK['t_ds'] * DELTA
+    assert np.abs(np.diff(samples, axis=0)).max() <= fastest + 1e-9
 
 
 def test_anticipative_tail_recursion_equals_the_sum(lip):

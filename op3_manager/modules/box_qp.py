@@ -1,0 +1,129 @@
+"""A small convex QP with a constant Hessian, a few equalities and a box, solved by a primal-dual
+active set (Hintermueller, Ito, Kunisch, SIAM J. Optim. 2003) on the Hessian's inverse:
+
+    min 1/2 u' H u + g' u   s.t.   A u = b,   lo <= u <= hi
+
+H (n x n, positive definite) and A (m x n) are fixed when the solver is made; g, b, lo, hi change
+every solve. For a working set W of variables held at a bound d_W, the KKT system reduces, with
+u0 = -H^-1 g, to the (m + |W|) system
+
+    [ A H^-1 A'     (H^-1 A')_W' ] [nu]   [ A u0 - b  ]
+    [ (H^-1 A')_W   (H^-1)_WW    ] [mu] = [ u0_W - d_W ],   u = u0 - H^-1 A' nu - (H^-1)_:W mu,
+
+so u and the bounds' multipliers mu are one linear map of (g, b, d_W) that depends on W alone:
+it is made the first time W is met and kept (a walk visits a few hundred working sets). mu_i is
+the multiplier of a bound: >= 0 at an upper bound, <= 0 at a lower one. The next working set is
+{ i : mu_i + c (u_i - hi_i) > 0 } at the upper bounds and { i : mu_i + c (u_i - lo_i) < 0 } at the
+lower ones; the first one of a solve is that rule applied to the previous solution and the new
+bounds (a receding-horizon problem changes little from one solve to the next), and a solve ends
+when the set repeats: then u is the exact minimiser. When the sets cycle or a working set makes
+the system singular (a box that cannot meet the equalities), ``solve`` returns None and the
+caller falls back on a general solver.
+
+Several independent copies of one structure (the IS-MPC's x and y axes: the same H and A, their
+own g, b and box) are solved together, each with its own working set, from one cache of maps that
+the copies share (the two axes meet many of the same working sets).
+"""
+import numpy as np
+
+
+class BoxEqualityQp:
+    """``copies`` independent problems with one structure (H, A). ``solve(g, b, lo, hi)``, each
+    of shape (copies, n) (b: (copies, m)), returns u (copies, n) or None."""
+
+    def __init__(self, hessian, equality, copies=1, max_iterations=10, cache_size=1024):
+        h = np.asarray(hessian, dtype=float)
+        a = np.atleast_2d(np.asarray(equality, dtype=float))
+        self.n, self.m, self.copies = h.shape[0], a.shape[0], int(copies)
+        h_inv = np.linalg.inv(h)
+        self.h_inv = 0.5 * (h_inv + h_inv.T)
+        self.a = a
+        self.h_inv_at = self.h_inv @ a.T                       # (n, m)
+        self.schur = a @ self.h_inv_at                          # (m, m)
+        self.penalty = float(np.mean(np.diag(h)))               # c of the working-set rule: H's scale
+        self.max_iterations = int(max_iterations)
+        self.cache_size = int(cache_size)
+        self.width = 3 * self.n + self.m                        # one copy's data: (g, b, lo, hi)
+        n, m = self.n, self.m
+        # [A; I] H^-1 [A; I]': K of any working set is a submatrix
+        self._kkt = np.block([[self.schur, self.h_inv_at.T], [self.h_inv_at, self.h_inv]])
+        self._equality_index = np.arange(m)
+        # the rows of the right-hand side as maps of the data: -(A H^-1 g + b) for the
+        # equalities; -(H^-1 g)_i - lo_i (rows 0..n-1) or - hi_i (rows n..2n-1) for a bound
+        self._equality_rows = np.hstack([-a @ self.h_inv, -np.eye(m), np.zeros((m, 2 * n))])
+        self._bound_rows = np.vstack([np.hstack([-self.h_inv, np.zeros((n, m)), -np.eye(n), np.zeros((n, n))]),
+                                      np.hstack([-self.h_inv, np.zeros((n, m)), np.zeros((n, n)), -np.eye(n)])])
+        self._free_map = np.hstack([-self.h_inv, np.zeros((n, m + 2 * n))])   # u0 = -H^-1 g
+        self._single = {}       # a copy's working set (bytes) -> (u map, v map) or None
+        self._data = np.empty((self.copies, self.width))
+        self.iterations = 0
+        self.restart()
+
+    def _single_map(self, key, upper, lower):
+        """For one copy's working set (``upper``, ``lower``: bool masks of n), the maps of its
+        data (g, b, lo, hi) to u and to v = mu + c u, each (n, 3n + m); None when the working
+        set's KKT system is singular."""
+        if key in self._single:
+            return self._single[key]
+        n, m = self.n, self.m
+        working = np.flatnonzero(upper | lower)
+        result = None
+        # K is singular exactly when [A; E_W] loses rank: with A's rows dense, when the bounds
+        # held leave fewer than m variables free
+        if len(working) <= n - m:
+            index = np.concatenate([self._equality_index, m + working])
+            k = self._kkt[np.ix_(index, index)]
+            # (nu, mu_W) = K^-1 ([A; E_W] u0 - [b; d_W]) with u0 = -H^-1 g, d_W each bound's lo or hi
+            rhs = np.concatenate([self._equality_rows, self._bound_rows[working + n * upper[working]]])
+            multipliers = np.linalg.solve(k, rhs)                           # (m + w, 3n + m)
+            u_map = self._free_map - self._kkt[m:, index] @ multipliers
+            v_map = self.penalty * u_map
+            v_map[working] += multipliers[m:]
+            result = (u_map, v_map)
+        if len(self._single) >= self.cache_size:
+            self._single.clear()
+        self._single[key] = result
+        return result
+
+    def solve(self, g, b, lo, hi):
+        """The minimisers (copies, n), or None when the working sets did not settle (cycling, a
+        singular working set, or ``max_iterations``); then the next solve starts afresh."""
+        n, m, c, copies = self.n, self.m, self.penalty, self.copies
+        data = self._data
+        data[:, :n], data[:, n:n + m], data[:, n + m:2 * n + m], data[:, 2 * n + m:] = g, b, lo, hi
+        c_lo, c_hi = c * lo, c * hi
+        v = self._v
+        upper, lower = v > c_hi, v < c_lo
+        keys = [upper[i].tobytes() + lower[i].tobytes() for i in range(copies)]
+        maps = [None] * copies
+        single = self._single
+        iteration = 0
+        for iteration in range(1, self.max_iterations + 1):
+            for i in range(copies):
+                found = single.get(keys[i])
+                if found is None:
+                    found = self._single_map(keys[i], upper[i], lower[i])
+                    if found is None:
+                        self.iterations = iteration
+                        self.restart()
+                        return None
+                maps[i] = found
+                np.matmul(found[1], data[i], out=v[i])
+            upper, lower = v > c_hi, v < c_lo
+            settled = True
+            for i in range(copies):
+                key = upper[i].tobytes() + lower[i].tobytes()
+                if key != keys[i]:
+                    keys[i], settled = key, False
+            if settled:
+                self.iterations = iteration
+                return np.array([maps[i][0] @ data[i] for i in range(copies)])
+        self.iterations = iteration
+        self.restart()
+        return None
+
+    def restart(self, u=None):
+        """Forget the last solution (the next solve starts with no bound held), or start from ``u``
+        (copies, n), a solution found otherwise, its multipliers taken as zero."""
+        self._v = np.zeros((self.copies, self.n)) if u is None else \
+            self.penalty * np.array(u, dtype=float).reshape(self.copies, self.n)
