@@ -37,7 +37,7 @@ def run_walking_mpc(walk, passes=2):
     """The walk's cycles solved by LipMpc (the MPC's own prediction as its state), ``passes``
     times with one solver: the first pass meets every working set for the first time."""
     plan, lip, n, samples, half, tails = walk_data(walk)
-    mpc = LipMpc(lip, n, walk['mpc_block'], walk['beta'])
+    mpc = LipMpc(lip, n, walk['mpc_blocks'], walk['beta'])
     times, recorded = [], []
     for _ in range(passes):
         states, last, pass_times = [np.zeros(2), np.zeros(2)], np.zeros(2), []

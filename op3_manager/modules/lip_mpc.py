@@ -2,8 +2,12 @@
 
 LIP: x'' = eta^2 (x - z), eta^2 = g / h, the ZMP z held constant over each control cycle delta.
 Over the horizon of N cycles the ZMP is held constant over blocks of cycles (move blocking): the
-first block is the cycle about to be applied, the others ``block`` cycles each (the last one what
-is left), so N = 100 cycles (0.8 s) take 1 + 19 x 5 + 4 = 21 ZMP values per axis instead of 100.
+first block is the cycle about to be applied, the next ones grow (the configured sizes, the last
+repeated, the final block what is left), so N = 100 cycles (0.8 s) with sizes 1, 1, 2, 3, 4, 5
+take 1 + 1 + 2 + 3 + 4 + 17 x 5 + 4 = 23 ZMP values per axis instead of 100. The near blocks
+are short because the coming ZMP is what captures the state: with 1 + 20 blocks of 5 (21
+values), stopping a walk at some instants left a state no blocked ZMP could capture (0.5 mm
+beyond the box) where the unblocked problem still could.
 The problem is the cycle-grid IS-MPC restricted to such ZMP sequences Z = B u, u the block values:
 cost ||Z - Z_ref||^2 + beta ||dZ||^2 (dZ the cycle-to-cycle differences, the first taken from the
 last applied ZMP), so B' H B and B' g; every cycle of a block inside its box, so the block's box is
@@ -39,23 +43,27 @@ class LipModel:
         return state[0] + state[1] / self.eta
 
 
-def horizon_blocks(horizon, block):
-    """The cycles of each ZMP block: the first cycle alone, then ``block`` cycles each, the last
-    block what is left of ``horizon``."""
-    sizes = [1]
-    while sum(sizes) < horizon:
-        sizes.append(min(int(block), horizon - sum(sizes)))
-    return sizes
+def horizon_blocks(horizon, sizes):
+    """The cycles of each ZMP block over ``horizon`` cycles: ``sizes`` in turn, the last one
+    repeated, the final block what is left (the first size must be 1: the coming cycle)."""
+    sizes = [int(size) for size in sizes]
+    if not sizes or sizes[0] != 1 or min(sizes) < 1:
+        raise ValueError('ZMP block sizes must start with 1 and be positive: %r' % (sizes,))
+    blocks, i = [], 0
+    while sum(blocks) < horizon:
+        blocks.append(min(sizes[min(i, len(sizes) - 1)], horizon - sum(blocks)))
+        i += 1
+    return blocks
 
 
 class LipMpc:
     """The IS-MPC of both axes with a blocked ZMP. ``solve(states, last_zmp, z_ref, half, tails)``
     returns the block values u (2, blocks) (x then y; u[:, 0] is the ZMP of the coming cycle)."""
 
-    def __init__(self, lip, horizon, block, beta, max_iter=200, max_iter_inner=50, solver_eps=1e-9):
+    def __init__(self, lip, horizon, block_sizes, beta, max_iter=200, max_iter_inner=50, solver_eps=1e-9):
         self.lip = lip
         self.n = int(horizon)
-        self.sizes = horizon_blocks(self.n, block)
+        self.sizes = horizon_blocks(self.n, block_sizes)
         self.blocks = len(self.sizes)
         self.starts = np.cumsum([0] + self.sizes[:-1])
         n, nb = self.n, self.blocks
@@ -113,6 +121,8 @@ class LipMpc:
     def solve(self, states, last_zmp, z_ref, half, tails):
         g, b, lo, hi = self.problem(states, last_zmp, z_ref, half, tails)
         u = self.active_set.solve(g, b, lo, hi)
+        if u is None:   # once more from no bound held (a warm start far from this problem can cycle)
+            u = self.active_set.solve(g, b, lo, hi)
         if u is not None:
             self.solved, self.status = True, 'solved'
             return u

@@ -122,7 +122,7 @@ class WalkingModule(MotionModule):
         p = self.p
         self.lip = LipModel(p.lip_height, p.gravity, self.control_cycle)
         self.horizon = p.horizon
-        self.mpc = LipMpc(self.lip, self.horizon, p.mpc_block, p.beta, max_iter=p.mpc_max_iter,
+        self.mpc = LipMpc(self.lip, self.horizon, p.mpc_blocks, p.beta, max_iter=p.mpc_max_iter,
                           max_iter_inner=p.mpc_max_iter_inner)
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.decay = math.exp(-self.lip.eta * self.lip.delta)

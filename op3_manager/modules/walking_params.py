@@ -27,7 +27,7 @@ class WalkingParams:
     lip_height: float               # m, the LIP's CoM height
     gravity: float                  # m/s^2
     horizon: int                    # MPC horizon in control cycles
-    mpc_block: int                  # control cycles of each ZMP block after the first (move blocking)
+    mpc_blocks: tuple               # control cycles of the ZMP blocks (move blocking), the last repeated
     beta: float                     # weight of the ZMP rate in the MPC's cost
     zmp_box: tuple                  # m, half sizes (x, y) of the ZMP box around the foot's centre
     mpc_state: str                  # prediction, measured or estimated
@@ -64,10 +64,11 @@ class WalkingParams:
                      't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',
                      'landing_measure_at', 'settle_time'):
             v[name] = float(v[name])
-        for name in ('horizon', 'mpc_block', 'steps_in_place', 'steps_forward', 'mpc_max_iter', 'mpc_max_iter_inner'):
+        for name in ('horizon', 'steps_in_place', 'steps_forward', 'mpc_max_iter', 'mpc_max_iter_inner'):
             v[name] = int(v[name])
         v['closing_step'] = bool(v['closing_step'])
         v['zmp_box'] = tuple(float(x) for x in v['zmp_box'])
+        v['mpc_blocks'] = tuple(int(x) for x in v['mpc_blocks'])
         for name, allowed in (('mpc_state', MPC_STATES), ('footstep_feedback', FOOTSTEP_FEEDBACK),
                               ('first_support', ('left', 'right'))):
             if v[name] not in allowed:

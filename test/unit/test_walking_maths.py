@@ -65,7 +65,7 @@ def walk_problems(plan, lip):
 
 
 def make_mpc(lip):
-    return LipMpc(lip, WALK['horizon'], WALK['mpc_block'], WALK['beta'])
+    return LipMpc(lip, WALK['horizon'], WALK['mpc_blocks'], WALK['beta'])
 
 
 def solve_independently(mpc, states, last_zmp, refs, half, tails):
@@ -83,9 +83,12 @@ def solve_independently(mpc, states, last_zmp, refs, half, tails):
 
 
 def test_the_horizon_in_blocks():
-    assert horizon_blocks(100, 5) == [1] + [5] * 19 + [4]
-    assert horizon_blocks(100, 1) == [1] * 100
-    assert sum(horizon_blocks(101, 7)) == 101
+    assert horizon_blocks(100, [1, 5]) == [1] + [5] * 19 + [4]
+    assert horizon_blocks(100, [1]) == [1] * 100
+    assert horizon_blocks(100, [1, 1, 2, 3, 4, 5]) == [1, 1, 2, 3, 4] + [5] * 17 + [4]
+    assert sum(horizon_blocks(101, [1, 7])) == 101
+    with pytest.raises(ValueError):
+        horizon_blocks(100, [5])
 
 
 def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(plan, lip):
