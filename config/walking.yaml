@@ -33,7 +33,7 @@ walking:
   lip_height: 0.231          # m, CoM height of the LIP (eta = sqrt(g / h))
   gravity: 9.81
   horizon: 100               # MPC horizon in control cycles (0.8 s)
-  mpc_blocks: [1, 1, 2, 3, 4, 5]   # cycles of each ZMP block, the last repeated: 23 ZMP values an axis (lip_mpc.py)
+  mpc_blocks: [1, 1, 1, 1, 2, 3, 4, 5]   # cycles of each ZMP block, the last repeated: 25 ZMP values an axis (lip_mpc.py)
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
   mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; docs/design-notes.md) or

@@ -3,11 +3,12 @@
 LIP: x'' = eta^2 (x - z), eta^2 = g / h, the ZMP z held constant over each control cycle delta.
 Over the horizon of N cycles the ZMP is held constant over blocks of cycles (move blocking): the
 first block is the cycle about to be applied, the next ones grow (the configured sizes, the last
-repeated, the final block what is left), so N = 100 cycles (0.8 s) with sizes 1, 1, 2, 3, 4, 5
-take 1 + 1 + 2 + 3 + 4 + 17 x 5 + 4 = 23 ZMP values per axis instead of 100. The near blocks
-are short because the coming ZMP is what captures the state: with 1 + 20 blocks of 5 (21
-values), stopping a walk at some instants left a state no blocked ZMP could capture (0.5 mm
-beyond the box) where the unblocked problem still could.
+repeated, the final block what is left), so N = 100 cycles (0.8 s) with sizes 1, 1, 1, 1, 2, 3,
+4, 5 take 25 ZMP values per axis instead of 100 (four single cycles, 2, 3, 4, sixteen blocks of
+5 and the 2 cycles left). The near blocks are short because the coming ZMP is what captures the
+state: with coarser near blocks (1 then 5s; 1, 1, 2, 3, 4, 5), stopping a walk at some instants
+left a state no blocked ZMP could capture (0.5 mm beyond the box) where the unblocked problem
+still could (docs/design-notes.md).
 The problem is the cycle-grid IS-MPC restricted to such ZMP sequences Z = B u, u the block values:
 cost ||Z - Z_ref||^2 + beta ||dZ||^2 (dZ the cycle-to-cycle differences, the first taken from the
 last applied ZMP), so B' H B and B' g; every cycle of a block inside its box, so the block's box is

@@ -119,3 +119,35 @@ def test_a_velocity_command_stands_a_sitting_robot_up_then_walks_and_a_zero_stop
     assert run(hw, ctl, walker, 1000, lambda: walker.plan is None)
     done, total = walker.progress()
     assert done == total and total - done_at_zero <= 2     # the step under way, then a closing step
+
+
+def stop_walk_at(model, command, stop_cycle):
+    """Walk by ``command`` (a WalkGoal, or a VelocityCommand repeated every 10 cycles) and stop it
+    at ``stop_cycle`` after the walk starts; the walking module's unsolved MPC count at the end."""
+    hw, ctl, m = rig(model)
+    walker = m['walking_module']
+    stand(hw, ctl, m)
+    velocity = isinstance(command, VelocityCommand)
+    ctl.send_command('walking_module', command)
+    ctl.enable_module('walking_module')
+    cycle = [0]
+
+    def step():
+        cycle[0] += 1
+        if velocity and cycle[0] < stop_cycle and cycle[0] % 10 == 0:
+            ctl.send_command('walking_module', command)
+        if cycle[0] == stop_cycle:
+            ctl.send_command('walking_module', VelocityCommand(0.0, 0.0, 0.0) if velocity else 'stop')
+        return walker.plan is None and cycle[0] > stop_cycle
+    assert run(hw, ctl, walker, 4000, step)
+    return walker.walk.unsolved
+
+
+@pytest.mark.parametrize('command, cycles', [
+    (VelocityCommand(0.15, 0.0, 0.0), range(205, 225, 2)),
+    (WalkGoal(1.0, 0.0, 0.0), range(151, 161, 2)),
+])
+def test_a_stop_at_any_instant_leaves_a_state_the_mpc_captures(model, command, cycles):
+    """The instants of a stride where coarser ZMP blocks (1 then 5s; 1, 1, 2, 3, 4, 5) left a
+    state no blocked ZMP could capture (the MPC's own state, on the in-memory backend)."""
+    assert [stop_walk_at(model, command, k) for k in cycles] == [0] * len(cycles)
