@@ -5,13 +5,18 @@ within one step frozen at the limit and the task re-solved with the remaining jo
 Units: rad, rad/s, s; J maps joint rates to task rates in whatever frame the caller uses.
 """
 import numpy as np
+from scipy.linalg.lapack import dgesv
 
 
 def damped_pseudo_inverse_solve(jacobian, task_rate, sigma):
-    """qdot = J^T (J J^T + sigma I)^-1 task_rate."""
+    """qdot = J^T (J J^T + sigma I)^-1 task_rate. The system through LAPACK's gesv directly (what
+    np.linalg.solve calls, the same result to the bit, without its 3-4 us of checks a call)."""
     jjt = jacobian @ jacobian.T
-    jjt[np.diag_indices_from(jjt)] += sigma
-    return jacobian.T @ np.linalg.solve(jjt, task_rate)
+    jjt.flat[::jjt.shape[0] + 1] += sigma     # the diagonal
+    _, _, solution, info = dgesv(jjt, task_rate)
+    if info != 0:   # not with sigma > 0; np.linalg.solve says what is wrong
+        solution = np.linalg.solve(jjt, task_rate)
+    return jacobian.T @ solution
 
 
 def dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate=None, max_passes=4):
@@ -26,7 +31,7 @@ def dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate
     q = np.asarray(q, dtype=float)
     qdot = damped_pseudo_inverse_solve(jacobian, task_rate, sigma)
     q_next = q + dt * qdot
-    if np.all(q_next <= upper) and np.all(q_next >= lower):  # the usual case: no limit in reach
+    if ((q_next <= upper) & (q_next >= lower)).all():  # the usual case: no limit in reach
         return _rate_bounded(qdot, max_rate)
     n = jacobian.shape[1]
     qdot = np.zeros(n)

@@ -35,13 +35,6 @@ def _origin_matrix(origin):
     return m
 
 
-def _cross(a, b):
-    """Row-wise cross product of (n,3) arrays (np.cross is slow on small arrays)."""
-    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-                     a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
-
-
 def inverse_transform(t):
     """Inverse of a 4x4 rigid transform."""
     out = np.eye(4)
@@ -90,14 +83,13 @@ class Kinematics:
             children.setdefault(joint.parent, []).append(joint)
         links_by_name = {link.name: link for link in robot.links}
         root = robot.get_root()
-        order, parent, joint_of, depth = [root], [-1], [None], [0]
+        order, parent, joint_of = [root], [-1], [None]
         i = 0
         while i < len(order):  # breadth first: parents before children
             for joint in children.get(order[i], []):
                 order.append(joint.child)
                 parent.append(i)
                 joint_of.append(joint)
-                depth.append(depth[i] + 1)
             i += 1
         n = len(order)
         self.model = model
@@ -118,7 +110,22 @@ class Kinematics:
         self.revolute = np.nonzero(self.q_index >= 0)[0]
         self._k1 = np.array([skew(a) for a in self.axis])
         self._k2 = self._k1 @ self._k1
-        self.levels = [np.nonzero(np.array(depth) == d)[0] for d in range(1, max(depth) + 1)]
+        # the forward kinematics' constants: the revolute links' joint indices, Rodrigues terms
+        # and fixed rotations; each level's links with their parents
+        self._revolute_q = self.q_index[self.revolute]
+        self._eye3 = np.eye(3)
+        self._k1_revolute = self._k1[self.revolute]
+        self._k2_revolute = self._k2[self.revolute]
+        self._origin_rotation_revolute = self.origin[self.revolute, :3, :3]
+        # the tree's products by pointer jumping: each round every link not yet expressed in the
+        # base takes its pointer's accumulated transform on its left and points to that link's
+        # pointer, so a depth of d takes ceil(log2 d) rounds (7 levels: 3 rounds, not 7)
+        self._jumps = []
+        pointer = self.parent.copy()
+        while (pointer > 0).any():
+            links = np.nonzero(pointer > 0)[0]
+            self._jumps.append((links, pointer[links].copy()))
+            pointer[links] = pointer[pointer[links]]
         self.mass = np.zeros(n)
         self.cog = np.zeros((n, 4))
         self.cog[:, 3] = 1.0
@@ -128,6 +135,8 @@ class Kinematics:
                 self.mass[k] = inertial.mass
                 self.cog[k, :3] = inertial.origin.xyz if inertial.origin is not None else 0.0
         self.total_mass = float(self.mass.sum())
+        self._cog_columns = self.cog[:, :, None]
+        self._mass_column = self.mass[:, None]
         # distal[k, l] = 1 when link l is in the subtree of link k (k included)
         self.distal = np.zeros((n, n))
         for k in range(n):
@@ -141,6 +150,15 @@ class Kinematics:
         # Jacobian columns: the leg joints' links, left leg then right leg
         self.leg_cols = np.concatenate([self.leg_links['left'], self.leg_links['right']])
         self.support_mask = {'left': np.arange(12) < 6, 'right': np.arange(12) >= 6}
+        # the support task's constants: the columns' subtrees and axes; per support, the mass each
+        # column moves and the sign of its axis (a support joint moves all but its distal part)
+        self._distal_cols = self.distal[self.leg_cols]
+        self._axis_cols = self.axis[self.leg_cols, :, None]
+        sub_mass = self._distal_cols @ self.mass
+        self._moving_mass = {side: np.where(mask, self.total_mass - sub_mass, sub_mass)[:, None]
+                             for side, mask in self.support_mask.items()}
+        self._axis_sign = {side: np.where(mask, -1.0, 1.0)[:, None] for side, mask in self.support_mask.items()}
+        self._torso_rows = {side: mask[:, None] for side, mask in self.support_mask.items()}
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
         self._frames_kept, self._tasks_kept = {}, {}  # the last results, by joints (and support)
@@ -152,7 +170,9 @@ class Kinematics:
         the measured joints' frames several times: the walking module, the kinematic control,
         the odometry)."""
         q = np.asarray(q, dtype=float)
-        key = q.tobytes()
+        return self._frames_of(q, q.tobytes())
+
+    def _frames_of(self, q, key):
         out = self._frames_kept.get(key)
         if out is None:
             out = self._compute_frames(q)
@@ -168,18 +188,16 @@ class Kinematics:
             del kept[next(iter(kept))]  # the oldest
 
     def _compute_frames(self, q):
-        theta = np.zeros(len(self.link_names))
-        theta[self.revolute] = q[self.q_index[self.revolute]]
+        # Rodrigues' rotation of each revolute joint (a fixed joint's frame is its origin)
+        theta = q[self._revolute_q]
         s = np.sin(theta)[:, None, None]
         c = np.cos(theta)[:, None, None]
-        rot = np.eye(3) + s * self._k1 + (1.0 - c) * self._k2
+        rot = self._eye3 + s * self._k1_revolute + (1.0 - c) * self._k2_revolute
         rel = self.origin.copy()
-        rel[:, :3, :3] = self.origin[:, :3, :3] @ rot
-        out = np.empty_like(rel)
-        out[0] = np.eye(4)
-        for idx in self.levels:
-            out[idx] = out[self.parent[idx]] @ rel[idx]
-        return out
+        rel[self.revolute, :3, :3] = self._origin_rotation_revolute @ rot
+        for links, pointers in self._jumps:
+            rel[links] = rel[pointers] @ rel[links]
+        return rel             # the root's origin is the identity
 
     def link_pose(self, q, link, reference=None, frames=None):
         """Pose (4x4) of link in the frame of reference (default: the base link)."""
@@ -191,7 +209,7 @@ class Kinematics:
 
     def link_coms(self, frames):
         """(n_links, 3) every link's centre of mass in the base frame."""
-        return np.einsum('nij,nj->ni', frames[:, :3, :], self.cog)
+        return (frames[:, :3, :] @ self._cog_columns)[:, :, 0]
 
     def com(self, q=None, frames=None):
         """Whole-body CoM (m) in the base frame, all links (arms and head included)."""
@@ -204,48 +222,51 @@ class Kinematics:
         ('left' or 'right'); the other sole is the swing sole. Read-only, and kept for the
         same q and support as one of the last calls (as ``frames``)."""
         q = np.asarray(q, dtype=float)
-        key = (q.tobytes(), support)
+        q_key = q.tobytes()
+        key = (q_key, support)
         task = self._tasks_kept.get(key)
         if task is None:
-            task = self._compute_support_task(q, support, self.frames(q) if frames is None else frames)
-            for value in vars(task).values():
-                if isinstance(value, np.ndarray):
-                    value.flags.writeable = False
+            task = self._compute_support_task(q, support, self._frames_of(q, q_key) if frames is None else frames)
+            # read-only (support_pose_in_base is a view of the read-only frames)
+            for value in (task.com, task.torso_rotation, task.torso_position, task.swing_pose, task.jacobian):
+                value.flags.writeable = False
             self._keep(self._tasks_kept, key, task)
         return task
 
     def _compute_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'
-        weighted = self.mass[:, None] * self.link_coms(frames)
+        weighted = self._mass_column * self.link_coms(frames)
         total_moment = weighted.sum(axis=0)
         cols = self.leg_cols
-        is_support = self.support_mask[support]
-        sub_mass = self.distal[cols] @ self.mass
-        sub_moment = self.distal[cols] @ weighted
-        axes = (frames[cols, :3, :3] @ self.axis[cols, :, None])[:, :, 0]
-        points = frames[cols, :3, 3]
+        is_support = self._torso_rows[support]
+        sub_moment = self._distal_cols @ weighted
+        col_frames = frames[cols]
+        signed_axes = self._axis_sign[support] * (col_frames[:, :3, :3] @ self._axis_cols)[:, :, 0]
+        points = col_frames[:, :3, 3]
         swing_sole = frames[self.sole_index[swing]]
         # a support joint moves everything *but* its distal part (the support foot), the
         # other way round; a swing joint moves its distal part
-        moving_mass = np.where(is_support, self.total_mass - sub_mass, sub_mass)
-        moving_moment = np.where(is_support[:, None], total_moment - sub_moment, sub_moment)
-        sign = np.where(is_support, -1.0, 1.0)[:, None]
-        signed_axes = sign * axes
-        levers = np.concatenate([moving_moment - moving_mass[:, None] * points, swing_sole[:3, 3] - points])
-        crossed = _cross(np.concatenate([signed_axes, signed_axes]), levers)
+        moving_moment = np.where(is_support, total_moment - sub_moment, sub_moment)
+        # each column's axis crossed with its two levers: to the moving CoM and to the swing sole
+        levers = np.stack([moving_moment - self._moving_mass[support] * points, swing_sole[:3, 3] - points])
+        a0, a1, a2 = signed_axes[:, 0], signed_axes[:, 1], signed_axes[:, 2]
+        b0, b1, b2 = levers[:, :, 0], levers[:, :, 1], levers[:, :, 2]
         jac_base = np.empty((4, 3, 12))
-        jac_base[0] = crossed[:12].T / self.total_mass
-        jac_base[1] = np.where(is_support[:, None], signed_axes, 0.0).T
-        jac_base[2] = crossed[12:].T
+        crossed = jac_base[0::2]             # rows 0 (CoM, scaled below) and 2 (swing sole linear)
+        crossed[:, 0] = a1 * b2 - a2 * b1
+        crossed[:, 1] = a2 * b0 - a0 * b2
+        crossed[:, 2] = a0 * b1 - a1 * b0
+        jac_base[0] /= self.total_mass
+        jac_base[1] = np.where(is_support, signed_axes, 0.0).T
         jac_base[3] = signed_axes.T
 
         support_pose = frames[self.sole_index[support]]
         rot_sb = support_pose[:3, :3].T
         jacobian = (rot_sb @ jac_base).reshape(12, 12)
         sole_from_base = inverse_transform(support_pose)
-        com = sole_from_base[:3, :3] @ (total_moment / self.total_mass) + sole_from_base[:3, 3]
-        return SupportTask(support=support, com=com, torso_rotation=sole_from_base[:3, :3].copy(),
-                           torso_position=sole_from_base[:3, 3].copy(),
+        torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
+        com = torso_rotation @ (total_moment / self.total_mass) + torso_position
+        return SupportTask(support=support, com=com, torso_rotation=torso_rotation, torso_position=torso_position,
                            swing_pose=sole_from_base @ swing_sole, jacobian=jacobian,
                            support_pose_in_base=support_pose)
 
