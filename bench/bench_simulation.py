@@ -2,8 +2,10 @@
 models at 1 kHz, holding the init pose; with the bus model (queue, pipeline, sampling) and
 without it (firmware + physics only), with PyBullet's own share of the time; and the hardware
 process (one cycle ahead, with the IMU and ground-truth reply a lockstep manager reads) driven
-by a manager that does nothing else: the fastest a lockstep run of the node can go here.
-Target: at least 10x real time headless."""
+by a manager that does nothing else: the fastest a lockstep run of the node can go here. The
+floor ratio of each: a cycle's wall time over PyBullet's own eight steps (stepSimulation) in the
+same run. Targets: at least 10x real time headless; the hardware process's floor ratio at most 1.5
+(the node's, with its publishing, is on /diagnostics and in the manager_interface test)."""
 import os
 import time
 
@@ -16,10 +18,12 @@ from op3_manager.robot.model import RobotModel
 SIM_SECONDS = 10.0
 CYCLE = 0.008
 TARGET_RTF = 10.0
+TARGET_FLOOR_RATIO = 1.5
 
 
 def real_time_factor(model, use_bus):
-    """(real-time factor, wall s per cycle, PyBullet's step s per cycle)."""
+    """(real-time factor, wall s per cycle, the world's substep s per cycle (PyBullet's step with
+    the disturbances and the contact sums), PyBullet's stepSimulation s per cycle)."""
     hw = build_hardware(model, load_hardware_config())
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: 2048 for n in model.joint_names}
@@ -32,6 +36,7 @@ def real_time_factor(model, use_bus):
         step()
         stepped[0] += time.perf_counter() - start
     hw.world.substep = timed_step
+    physics = 0.0
     t0 = time.perf_counter()
     for _ in range(cycles):
         if use_bus:
@@ -40,9 +45,10 @@ def real_time_factor(model, use_bus):
             hw.bus.cycle(CYCLE)
         else:
             hw.servos.run_cycle(CYCLE)
+        physics += hw.physics_time()
     wall = time.perf_counter() - t0
     hw.close()
-    return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles
+    return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles, physics / cycles
 
 
 def process_ceiling(model):
@@ -51,7 +57,7 @@ def process_ceiling(model):
     hw = build_hardware_process(model, load_hardware_config())
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: v['present_position'] for n, v in hw.bus.bulk_read().values.items()}
-    own = []
+    own, physics = [], []
     t0 = time.perf_counter()
     for _ in range(cycles):
         hw.bus.bulk_read()
@@ -60,29 +66,39 @@ def process_ceiling(model):
         hw.bus.cycle(CYCLE)
         if hw.compute_time() is not None:
             own.append(hw.compute_time())
+            physics.append(hw.physics_time())
     wall = time.perf_counter() - t0
     hw.close()
-    return SIM_SECONDS / wall, wall / cycles, float(np.mean(own))
+    return SIM_SECONDS / wall, wall / cycles, float(np.mean(own)), float(np.mean(physics))
 
 
 def main():
     os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')  # as the node runs (the process inherits it)
     model = RobotModel.load()
-    with_bus, per_cycle_bus, physics_bus = real_time_factor(model, True)
-    without_bus, per_cycle_raw, physics_raw = real_time_factor(model, False)
-    ceiling, per_cycle_process, own_process = process_ceiling(model)
+    with_bus, per_cycle_bus, substep_bus, physics_bus = real_time_factor(model, True)
+    without_bus, per_cycle_raw, substep_raw, physics_raw = real_time_factor(model, False)
+    ceiling, per_cycle_process, own_process, physics_process = process_ceiling(model)
+    floor_ratio = per_cycle_process / physics_process
     write_result('simulation', {
         'simulated_seconds': SIM_SECONDS,
         'physics_hz': 1.0 / load_hardware_config()['world']['physics_dt'],
         'with_bus': {'real_time_factor': with_bus, 'wall_ms_per_8ms_cycle': per_cycle_bus * 1e3,
-                     'pybullet_step_ms_per_cycle': physics_bus * 1e3},
+                     'world_substeps_ms_per_cycle': substep_bus * 1e3,
+                     'pybullet_step_ms_per_cycle': physics_bus * 1e3,
+                     'floor_ratio': per_cycle_bus / physics_bus},
         'without_bus': {'real_time_factor': without_bus, 'wall_ms_per_8ms_cycle': per_cycle_raw * 1e3,
-                        'pybullet_step_ms_per_cycle': physics_raw * 1e3},
+                        'world_substeps_ms_per_cycle': substep_raw * 1e3,
+                        'pybullet_step_ms_per_cycle': physics_raw * 1e3,
+                        'floor_ratio': per_cycle_raw / physics_raw},
         'hardware_process_with_a_do_nothing_manager': {
             'real_time_factor': ceiling, 'wall_ms_per_8ms_cycle': per_cycle_process * 1e3,
-            'process_own_ms_per_cycle': own_process * 1e3},
+            'process_own_ms_per_cycle': own_process * 1e3,
+            'pybullet_step_ms_per_cycle': physics_process * 1e3,
+            'floor_ratio': floor_ratio},
         'target_real_time_factor': TARGET_RTF,
+        'target_floor_ratio': TARGET_FLOOR_RATIO,
         'meets_target': min(with_bus, without_bus) >= TARGET_RTF,
+        'meets_floor_ratio_target': floor_ratio <= TARGET_FLOOR_RATIO,
     })
 
 

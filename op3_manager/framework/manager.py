@@ -135,6 +135,9 @@ class Manager:
         if simulated is not None:
             stages['simulation'] = simulated
             stages['simulation_wait'] = waited
+        physics = self.hardware.physics_time()
+        if physics is not None:    # PyBullet's own steps in that cycle: the floor of a lockstep cycle
+            stages['physics'] = physics
         self.last_stages = stages
         self.stats.record(timing, stages, self.controller.module_times, self.hardware.bus.stats.last_cycle_bus_time)
         self.cycle_index += 1

@@ -3,7 +3,7 @@
 The manager and the ROS node use only this: ``bus`` (hardware/bus.py's DynamixelBus calls:
 bulk_read, sync_write, write, write_bytes, cycle, tables, write_errors, stats), ``units`` (tick
 and unit conversions), ``world`` (the simulator's side, ``SimulatedWorld``; a real robot would
-have none), ``compute_time()`` and ``close()``. Two implementations: the simulated hardware in
+have none), ``compute_time()``, ``physics_time()`` and ``close()``. Two implementations: the simulated hardware in
 the manager's process (hardware/local.py) and the same in a process of its own
 (hardware/process.py). Units: rad, s, N, m.
 """
@@ -52,6 +52,11 @@ class HardwareInterface(abc.ABC):
     def compute_time(self):
         """Seconds the hardware spent outside the manager's own process on the last cycle it
         answered (None: it has no time of its own, as when it runs in the manager's process)."""
+        return None
+
+    def physics_time(self):
+        """Wall seconds the simulator's own steps (PyBullet's stepSimulation) took in the last
+        cycle answered: the floor of a lockstep cycle (None without a physics engine)."""
         return None
 
     @abc.abstractmethod

@@ -12,6 +12,7 @@ class JointBackend:
 
     joint_names = ()
     dt = 0.001
+    cycle_physics_seconds = None   # wall seconds of the physics engine's steps in the last cycle (none here)
 
     def joint_states(self):
         """(positions, velocities) arrays."""

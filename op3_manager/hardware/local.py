@@ -15,6 +15,9 @@ class Hardware(HardwareInterface):
         self.world = world        # the backend: PyBulletWorld, or RigidJointBackend for unit tests
         self.units = servos.units
 
+    def physics_time(self):
+        return self.world.cycle_physics_seconds
+
     def close(self):
         if hasattr(self.world, 'close'):
             self.world.close()

@@ -47,7 +47,8 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         errors, bus.write_errors = list(bus.write_errors), []
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': world.imu(),
-                'truth': world.ground_truth()}
+                'truth': world.ground_truth(),
+                'physics': world.cycle_physics_seconds}
     def simulate(period):
         """One cycle and its reply, with the seconds this process spent on them."""
         start = time.perf_counter()
@@ -172,6 +173,9 @@ class HardwareProcess(HardwareInterface):
         """Seconds the hardware process spent simulating the last cycle received (physics,
         firmware, bus and the reply), or None before the first."""
         return self._latest.get('compute')
+
+    def physics_time(self):
+        return self._latest.get('physics')
 
     def finished(self):
         """The reply of the last cycle already received (no wait)."""

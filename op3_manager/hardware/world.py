@@ -8,6 +8,8 @@ applied through PyBullet's TORQUE_CONTROL (the servo model adds the gearbox fric
 Armature: PyBullet has no joint armature, so the reflected rotor inertia is added to each
 joint's child link, about the joint axis only (see docs/architecture.md, the servo model).
 """
+import time
+
 import numpy as np
 import pybullet
 
@@ -92,6 +94,10 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._foot_pressure = {side: 0.0 for side in self.foot_links}   # sum fz per foot (N) since the last cycle
         self._cycle_foot_force = {side: 0.0 for side in self.foot_links}  # the last cycle's mean (N)
         self._substeps = 0
+        # wall seconds in PyBullet's stepSimulation: since the last cycle ended, and over the last
+        # whole cycle (the floor a cycle of this simulator cannot go under)
+        self._physics_seconds = 0.0
+        self.cycle_physics_seconds = None
 
     def _add_armature(self, armature):
         c = self.client
@@ -153,7 +159,9 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
     def substep(self):
         for wrench in self.disturbances.active(self.time):
             self._apply(wrench)
+        start = time.perf_counter()
         pybullet.stepSimulation(physicsClientId=self.client)
+        self._physics_seconds += time.perf_counter() - start
         self.time += self.dt
         self._add_pressure()
 
@@ -191,6 +199,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         """Close the cycle's ground-pressure sums; refresh the accelerometer from the IMU link's
         velocity change over the cycle."""
         self._cycle_pressure, self._pressure = self._pressure, [0.0, 0.0, 0.0]
+        self.cycle_physics_seconds, self._physics_seconds = self._physics_seconds, 0.0
         count = max(self._substeps, 1)
         self._cycle_foot_force = {side: total / count for side, total in self._foot_pressure.items()}
         self._foot_pressure = {side: 0.0 for side in self._foot_pressure}

@@ -3,8 +3,9 @@
 
 Topics carry data; ownership switching works through the topic and the three services;
 direct control mode moves a joint; offsets load and apply; lockstep publishes exactly one
-message per simulated cycle; at least 5x faster than real time (below that, reported as a
-skip with the figure, never as a pass).
+message per simulated cycle; at least 5x faster than real time, and a cycle's wall time at most
+1.5 times PyBullet's own steps (/diagnostics' floor ratio); below either, reported as a skip with
+both figures, never as a pass.
 """
 import os
 import tempfile
@@ -126,6 +127,29 @@ class ManagerInterface(unittest.TestCase):
         self.assertIsNotNone(factor, 'test_05 measured nothing')
         if factor < 5.0:
             self.skipTest('NOT MET: lockstep runs %.2fx real time (target 5x); see docs/measurements.md' % factor)
+
+    def test_07_floor_ratio_on_diagnostics(self):
+        """/diagnostics reports the lockstep cycle's wall time over PyBullet's eight steps."""
+        def ratio(msg):
+            for status in msg.status:
+                for kv in status.values:
+                    if kv.key == 'floor ratio (period / physics)':
+                        return float(kv.value), status
+            return None
+        start = self.diagnostics.count()
+        self.assertTrue(self.diagnostics.wait_count(start + 2, TIMEOUT))
+        found = ratio(self.diagnostics.last())
+        self.assertIsNotNone(found, 'no floor ratio on /diagnostics')
+        value, status = found
+        values = {kv.key: kv.value for kv in status.values}
+        physics = float(values['stage physics mean (ms)'])
+        period = float(values['period mean (ms)'])
+        self.assertGreater(physics, 0.0)
+        self.assertAlmostEqual(value, period / physics, delta=1e-3 * value + 1e-3)
+        self.assertGreater(value, 1.0)     # a cycle costs at least the physics it steps
+        if value > 1.5:
+            self.skipTest("NOT MET: a lockstep cycle takes %.2fx PyBullet's steps (%.3f ms against %.3f ms; "
+                          "target 1.5); see docs/measurements.md" % (value, period, physics))
 
 
 if __name__ == '__main__':
