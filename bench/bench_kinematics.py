@@ -1,7 +1,7 @@
 """Benchmark: one control cycle's kinematics (FK of all links + stacked 12x12 Jacobian in the
 support sole's frame + one damped-least-squares step), p50/p99 in microseconds, each call on
 joints it has not seen in its last calls (Kinematics keeps its last few results; a cycle's
-first call for the measured joints always computes). Target: p50 under 150 us."""
+first call for the measured joints always computes). Target: p50 at most 100 us."""
 import itertools
 
 import numpy as np
@@ -11,7 +11,7 @@ from op3_manager.robot.dls import dls_step
 from op3_manager.robot.kinematics import Kinematics, rotation_error
 from op3_manager.robot.model import RobotModel
 
-TARGET_P50_US = 150.0
+TARGET_P50_US = 100.0
 
 
 def main():

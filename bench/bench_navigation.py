@@ -123,11 +123,11 @@ def top_speed(vx, vy, wz, seconds=10.0):
 
 
 def main():
-    result = {'planning': planning(), 'turning_in_place': turning(), 'target_mpc_p50_us': 200.0,
+    result = {'planning': planning(), 'turning_in_place': turning(), 'target_mpc_p50_us': 60.0,
               'velocity_top_speeds': {'forward': top_speed(1.0, 0.0, 0.0), 'sideways_left': top_speed(0.0, 1.0, 0.0),
                                       'turn_left': top_speed(0.0, 0.0, 2.0)},
               'target_forward_m_s': 0.15, 'target_turn_rad_s': 0.5}
-    result['meets_target'] = result['turning_in_place']['mpc_both_axes']['p50_us'] < 200.0
+    result['meets_target'] = result['turning_in_place']['mpc_both_axes']['p50_us'] <= 60.0
     write_result('navigation', result)
 
 

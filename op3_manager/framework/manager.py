@@ -65,6 +65,7 @@ class Manager:
         # measured it, not a later reading that a preemption after the wake-up would delay
         self.wall_origin = time.time() - self.clock.now()
         self.wake_wall = self.wall_origin
+        self._last_wake = None     # perf_counter() at the last cycle's start
         self.last_stages = {}
 
     def close(self):
@@ -113,6 +114,9 @@ class Manager:
         self.now = timing.now
         self.wake_wall = self.wall_origin + timing.now  # the cycle's wake-up on the wall clock (real-time stamps)
         t0 = time.perf_counter()
+        # the wall time since the last cycle began (in lockstep the cycle's true cost; the
+        # clock's period is the simulated one)
+        wall_period, self._last_wake = (None if self._last_wake is None else t0 - self._last_wake), t0
         self._run_commands()
         t_wait = time.perf_counter()
         self.imu = self._read_imu()  # what the OpenCR sent with last cycle's bulk read
@@ -138,6 +142,8 @@ class Manager:
         physics = self.hardware.physics_time()
         if physics is not None:    # PyBullet's own steps in that cycle: the floor of a lockstep cycle
             stages['physics'] = physics
+        if wall_period is not None:
+            stages['wall_period'] = wall_period
         self.last_stages = stages
         self.stats.record(timing, stages, self.controller.module_times, self.hardware.bus.stats.last_cycle_bus_time)
         self.cycle_index += 1

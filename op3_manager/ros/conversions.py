@@ -64,11 +64,12 @@ def diagnostics_msg(stamp, summary, name='op3_manager: timing', hardware_id='op3
     add('bus time mean (ms)', summary['bus_time_ms']['mean'])
     add('overruns', summary['overruns'])
     add('skipped cycles', summary['skipped_cycles'])
-    physics = summary['stages_ms'].get('physics')
-    if physics and physics['mean'] > 0.0:
-        # how far a cycle is from the simulator's floor: in lockstep, the wall time of a cycle
-        # over PyBullet's own eight steps (1 would be a cycle that costs nothing but the physics)
-        add('floor ratio (period / physics)', summary['period_ms']['mean'] / physics['mean'])
+    physics, wall = summary['stages_ms'].get('physics'), summary['stages_ms'].get('wall_period')
+    if physics and wall and physics['mean'] > 0.0:
+        # how far a cycle is from the simulator's floor: the wall time from one cycle's start to
+        # the next over PyBullet's own eight steps (in lockstep, 1 would be a cycle that costs
+        # nothing but the physics)
+        add('floor ratio (wall period / physics)', wall['mean'] / physics['mean'])
     for kind in ('stages_ms', 'modules_ms'):
         label = 'stage' if kind == 'stages_ms' else 'module'
         for name_, figures in sorted(summary[kind].items()):

@@ -4,8 +4,8 @@
 Topics carry data; ownership switching works through the topic and the three services;
 direct control mode moves a joint; offsets load and apply; lockstep publishes exactly one
 message per simulated cycle; at least 5x faster than real time, and a cycle's wall time at most
-1.5 times PyBullet's own steps (/diagnostics' floor ratio); below either, reported as a skip with
-both figures, never as a pass.
+1.5 times PyBullet's own steps (/diagnostics' floor ratio); a target missed is reported as a
+skip with its figures, never as a pass.
 """
 import os
 import tempfile
@@ -133,7 +133,7 @@ class ManagerInterface(unittest.TestCase):
         def ratio(msg):
             for status in msg.status:
                 for kv in status.values:
-                    if kv.key == 'floor ratio (period / physics)':
+                    if kv.key == 'floor ratio (wall period / physics)':
                         return float(kv.value), status
             return None
         start = self.diagnostics.count()
@@ -143,7 +143,7 @@ class ManagerInterface(unittest.TestCase):
         value, status = found
         values = {kv.key: kv.value for kv in status.values}
         physics = float(values['stage physics mean (ms)'])
-        period = float(values['period mean (ms)'])
+        period = float(values['stage wall_period mean (ms)'])
         self.assertGreater(physics, 0.0)
         self.assertAlmostEqual(value, period / physics, delta=1e-3 * value + 1e-3)
         self.assertGreater(value, 1.0)     # a cycle costs at least the physics it steps
