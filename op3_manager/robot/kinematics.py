@@ -113,7 +113,7 @@ class Kinematics:
         # the forward kinematics' constants: the revolute links' joint indices, Rodrigues terms
         # and fixed rotations; each level's links with their parents
         self._revolute_q = self.q_index[self.revolute]
-        self._eye3 = np.eye(3)
+        self._eye3, self._eye4 = np.eye(3), np.eye(4)
         self._k1_revolute = self._k1[self.revolute]
         self._k2_revolute = self._k2[self.revolute]
         self._origin_rotation_revolute = self.origin[self.revolute, :3, :3]
@@ -263,7 +263,9 @@ class Kinematics:
         support_pose = frames[self.sole_index[support]]
         rot_sb = support_pose[:3, :3].T
         jacobian = (rot_sb @ jac_base).reshape(12, 12)
-        sole_from_base = inverse_transform(support_pose)
+        sole_from_base = self._eye4.copy()   # inverse_transform(support_pose), its transpose reused
+        sole_from_base[:3, :3] = rot_sb
+        sole_from_base[:3, 3] = -rot_sb @ support_pose[:3, 3]
         torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
         com = torso_rotation @ (total_moment / self.total_mass) + torso_position
         return SupportTask(support=support, com=com, torso_rotation=torso_rotation, torso_position=torso_position,
