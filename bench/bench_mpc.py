@@ -10,13 +10,12 @@ import time
 import numpy as np
 import osqp
 import piqp
-import proxsuite
 import scipy.sparse as sp
 
 from common import percentiles_us, write_result
 from op3_manager import config as cfg
 from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_boxes_and_centres, straight_plan
-from op3_manager.modules.lip_mpc import LipModel, LipMpc
+from op3_manager.modules.lip_mpc import LipModel, LipMpc, dense_qp
 from op3_manager.modules.walking_params import WalkingParams
 
 DELTA = 0.008
@@ -39,14 +38,14 @@ def run_walking_mpc(walk, passes=2):
     plan, lip, n, samples, half, tails = walk_data(walk)
     mpc = LipMpc(lip, n, walk['mpc_blocks'], walk['beta'])
     times, recorded = [], []
-    for _ in range(passes):
+    for walk_pass in range(passes):
         states, last, pass_times = [np.zeros(2), np.zeros(2)], np.zeros(2), []
         for k in range(int(plan.duration / DELTA)):
             refs, box, tail = samples[k:k + n], half[k:k + n], tails[k + n]
             t0 = time.perf_counter()
             u = mpc.solve(states, last, refs, box, tail)
             pass_times.append(time.perf_counter() - t0)
-            if not recorded or len(recorded) < int(plan.duration / DELTA):
+            if walk_pass == 0:
                 recorded.append(mpc.problem(states, last, refs, box, tail) + (u.copy(),))
             states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
             last = u[:, 0].copy()
@@ -62,9 +61,7 @@ def joint(mpc):
 def run_proxsuite(recorded, mpc):
     hessian, equality = joint(mpc)
     n = hessian.shape[0]
-    qp = proxsuite.proxqp.dense.QP(n, 2, n)
-    qp.settings.eps_abs, qp.settings.eps_rel, qp.settings.verbose = EPS, 0.0, False
-    qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+    qp = dense_qp(n, 2, EPS)
     g, b, lo, hi, _ = recorded[0]
     qp.init(hessian, g.ravel(), equality, b.ravel(), np.eye(n), lo.ravel(), hi.ravel())
     qp.solve()
@@ -122,13 +119,7 @@ def run_unblocked(walk):
     row = ((1.0 - decay) * decay ** np.arange(n))[None, :]
     diff = np.eye(n) - np.eye(n, k=-1)
     hessian = 2.0 * (np.eye(n) + walk['beta'] * diff.T @ diff)
-    qps = []
-    for _ in range(2):
-        qp = proxsuite.proxqp.dense.QP(n, 1, n)
-        qp.settings.eps_abs, qp.settings.eps_rel, qp.settings.verbose = EPS, 0.0, False
-        qp.settings.max_iter, qp.settings.max_iter_in = 200, 50
-        qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        qps.append(qp)
+    qps = [dense_qp(n, 1, EPS, walk['mpc_max_iter'], walk['mpc_max_iter_inner']) for _ in range(2)]
     states, last, times, ready = [np.zeros(2), np.zeros(2)], np.zeros(2), [], False
     for k in range(int(plan.duration / DELTA)):
         refs, box = samples[k:k + n], half[k:k + n]

@@ -17,7 +17,8 @@ component x_u = x + x'/eta at the end of the horizon,
   x_u(N) = sum_i (1 - e^(-eta delta)) e^(-eta delta i) z_ref(N + i)   (the anticipative tail),
 its row summed over each block. The two axes share H and A (box_qp.BoxEqualityQp solves them
 together, exactly, by a primal-dual active set); a problem it does not settle goes to proxsuite
-(warm-started, bounded iterations: an uncapturable state's best iterate, reported unsolved).
+(warm-started, bounded iterations), and a state the box cannot capture (proxsuite: not solved) to
+the box QP with the stability equality as a penalty, reported unsolved.
 Units: metres, seconds.
 """
 import numpy as np
@@ -42,6 +43,22 @@ class LipModel:
 
     def divergent(self, state):
         return state[0] + state[1] / self.eta
+
+
+def dense_qp(variables, equalities, eps, max_iter=None, max_iter_inner=None):
+    """A proxsuite dense QP with a box on every variable, solved to ``eps`` (absolute), warm-started
+    from its last result, within the given iteration bounds (None: proxsuite's own)."""
+    qp = proxsuite.proxqp.dense.QP(variables, equalities, variables)
+    settings = qp.settings
+    settings.eps_abs = eps
+    settings.eps_rel = 0.0
+    settings.verbose = False
+    if max_iter is not None:
+        settings.max_iter = int(max_iter)
+    if max_iter_inner is not None:
+        settings.max_iter_in = int(max_iter_inner)
+    settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+    return qp
 
 
 def horizon_blocks(horizon, sizes):
@@ -72,7 +89,7 @@ class LipMpc:
         for j, (start, size) in enumerate(zip(self.starts, self.sizes)):
             blocking[start:start + size, j] = 1.0
         self.blocking = blocking
-        decay = np.exp(-lip.eta * lip.delta)
+        self.decay = decay = float(np.exp(-lip.eta * lip.delta))   # e^(-eta delta): the tails' discount
         # x_u(N) = e^{eta delta N} x_u(0) - (e^{eta delta} - 1) sum_j e^{eta delta (N-1-j)} z_j; divided by
         # e^{eta delta N} for conditioning: sum_j (1 - decay) decay^j z_j = x_u(0) - decay^N x_u(N)
         self.stability_row = ((1.0 - decay) * decay ** np.arange(n)) @ blocking
@@ -81,27 +98,15 @@ class LipMpc:
         self.beta = float(beta)
         self.hessian = blocking.T @ (2.0 * (np.eye(n) + self.beta * diff.T @ diff)) @ blocking
         self.active_set = BoxEqualityQp(self.hessian, self.stability_row[None, :], copies=2)
-        self.fallback = proxsuite.proxqp.dense.QP(2 * nb, 2, 2 * nb)
-        settings = self.fallback.settings
-        settings.eps_abs = solver_eps
-        settings.eps_rel = 0.0
-        settings.verbose = False
-        # a real-time bound: an infeasible problem (a state the box cannot capture) must not run
-        # for seconds; its best iterate is used and the status says so
-        settings.max_iter = int(max_iter)
-        settings.max_iter_in = int(max_iter_inner)
-        settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        # a real-time bound on both: an infeasible problem (a state the box cannot capture) must
+        # not run for seconds
+        self.fallback = dense_qp(2 * nb, 2, solver_eps, max_iter, max_iter_inner)
         self._fallback_ready = False
         # a state the box cannot capture: the stability equality as a penalty of this weight
         # (per m^2 of x_u's miss, against the cost's O(1e3) per m^2 of ZMP), so that the ZMP
         # applied stays in its box and misses the stability constraint the least
         self.soft_weight = 1e7
-        self.soft = proxsuite.proxqp.dense.QP(2 * nb, 0, 2 * nb)
-        self.soft.settings.eps_abs = solver_eps
-        self.soft.settings.eps_rel = 0.0
-        self.soft.settings.verbose = False
-        self.soft.settings.max_iter = int(max_iter)
-        self.soft.settings.max_iter_in = int(max_iter_inner)
+        self.soft = dense_qp(2 * nb, 0, solver_eps, max_iter, max_iter_inner)
         self._soft_ready = False
         self.solved, self.status, self.fallbacks = True, 'solved', 0
 
@@ -115,9 +120,11 @@ class LipMpc:
         hi = np.minimum.reduceat(z_ref + half, self.starts, axis=0).T
         if (lo > hi).any():   # the reference leaves a block's first boxes before it ends: the span between
             lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-        eta = self.lip.eta
-        b = np.array([[states[axis][0] + states[axis][1] / eta - self.decay_n * tails[axis]] for axis in range(2)])
-        return g, b, lo, hi
+        return g, self._stability_rhs(states, tails)[:, None], lo, hi
+
+    def _stability_rhs(self, states, tails):
+        """Per axis, the stability row's right-hand side x_u(0) - decay^N tail (2,)."""
+        return np.array([self.lip.divergent(states[axis]) - self.decay_n * tails[axis] for axis in range(2)])
 
     def solve(self, states, last_zmp, z_ref, half, tails):
         g, b, lo, hi = self.problem(states, last_zmp, z_ref, half, tails)
@@ -163,14 +170,11 @@ class LipMpc:
 
     def zmp_sequence(self, u):
         """The cycle-grid ZMP (N, 2) of block values u (2, blocks)."""
-        return (self.blocking @ u.T)
+        return self.blocking @ u.T
 
     def stability_residual(self, states, tails, u):
         """|x_u(N) - tail| per axis (scaled as the constraint) of block values u (2, blocks)."""
-        eta = self.lip.eta
-        return np.array([abs(float(self.stability_row @ u[axis]) - (states[axis][0] + states[axis][1] / eta
-                                                                     - self.decay_n * tails[axis]))
-                         for axis in range(2)])
+        return np.abs(u @ self.stability_row - self._stability_rhs(states, tails))
 
     def close(self):
         """Drop the fallback solver (a compiled object): a QP still referenced when the interpreter

@@ -125,7 +125,6 @@ class WalkingModule(MotionModule):
         self.mpc = LipMpc(self.lip, self.horizon, p.mpc_blocks, p.beta, max_iter=p.mpc_max_iter,
                           max_iter_inner=p.mpc_max_iter_inner)
         self.box = np.asarray(p.zmp_box, dtype=float)
-        self.decay = math.exp(-self.lip.eta * self.lip.delta)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
         self._imu_in_body = None
 
@@ -349,7 +348,7 @@ class WalkingModule(MotionModule):
         self.walk.sample_base = int(start)
         self.walk.zmp_samples, self.walk.zmp_half = sampled_zmp_boxes_and_centres(
             self.plan, self.control_cycle, self.horizon + 1, self.box, start)
-        self.walk.zmp_tails = discounted_tails(self.walk.zmp_samples, self.decay)
+        self.walk.zmp_tails = discounted_tails(self.walk.zmp_samples, self.mpc.decay)
 
     # ----------------------------------------------------------------- walking by velocity
     def _velocity_plan(self, left, right, command):

@@ -111,7 +111,7 @@ class Kinematics:
         self._k1 = np.array([skew(a) for a in self.axis])
         self._k2 = self._k1 @ self._k1
         # the forward kinematics' constants: the revolute links' joint indices, Rodrigues terms
-        # and fixed rotations; each level's links with their parents
+        # and fixed rotations
         self._revolute_q = self.q_index[self.revolute]
         self._eye3, self._eye4 = np.eye(3), np.eye(4)
         self._k1_revolute = self._k1[self.revolute]
@@ -158,7 +158,7 @@ class Kinematics:
         self._moving_mass = {side: np.where(mask, self.total_mass - sub_mass, sub_mass)[:, None]
                              for side, mask in self.support_mask.items()}
         self._axis_sign = {side: np.where(mask, -1.0, 1.0)[:, None] for side, mask in self.support_mask.items()}
-        self._torso_rows = {side: mask[:, None] for side, mask in self.support_mask.items()}
+        self._support_columns = {side: mask[:, None] for side, mask in self.support_mask.items()}
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
         self._frames_kept, self._tasks_kept = {}, {}  # the last results, by joints (and support)
@@ -238,7 +238,7 @@ class Kinematics:
         weighted = self._mass_column * self.link_coms(frames)
         total_moment = weighted.sum(axis=0)
         cols = self.leg_cols
-        is_support = self._torso_rows[support]
+        is_support = self._support_columns[support]
         sub_moment = self._distal_cols @ weighted
         col_frames = frames[cols]
         signed_axes = self._axis_sign[support] * (col_frames[:, :3, :3] @ self._axis_cols)[:, :, 0]
