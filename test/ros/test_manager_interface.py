@@ -148,8 +148,9 @@ class ManagerInterface(unittest.TestCase):
         self.assertAlmostEqual(value, period / physics, delta=1e-3 * value + 1e-3)
         self.assertGreater(value, 1.0)     # a cycle costs at least the physics it steps
         if value > 1.5:
-            self.skipTest("NOT MET: a lockstep cycle takes %.2fx PyBullet's steps (%.3f ms against %.3f ms; "
-                          "target 1.5); see docs/measurements.md" % (value, period, physics))
+            # a wall-clock figure (the machine's speed and load), not a physics verdict
+            self.skipTest('NOT MET (wall clock): a lockstep cycle takes %.2fx the wall time of the physics steps '
+                          '(%.3f ms against %.3f ms; target 1.5); see docs/measurements.md' % (value, period, physics))
 
 
 if __name__ == '__main__':
