@@ -14,7 +14,8 @@ import time
 from common import RESULTS_DIR, write_result
 from op3_manager.evaluation.push_recovery import PushCase, largest_survived
 
-OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False}}}   # every feedback of the walk off
+OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedback of the walk off
+                         'step_adaptation': {'enabled': False}}}
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5
 

@@ -41,6 +41,23 @@ walking:
   measured_gain: 1.0         # with measured/estimated: the share of the measurement blended into the prediction
   measured_velocity_filter: 0.3  # with measured/estimated: low-pass factor of the CoM velocity difference
   bias_time_constant: 1.0    # s, with estimated: the bias follows (measured - predicted) this slowly
+  observer:                  # the disturbance the step adaptation follows (modules/disturbance_observer.py)
+    lag_cycles: 6            # the measured CoM follows the command this many cycles (and the call's own) late: 56 ms
+    velocity_filter: 0.3     # low-pass factor of the measured CoM's velocity
+    bias_time_constant: 1.0  # s: the bias (the servos' steady give) follows the disturbance this slowly
+  step_adaptation:           # modules/step_adaptation.py: the landing under way moved by the observer's disturbance
+    enabled: true
+    dead_zone: [0.02, 0.008] # m of the disturbance's DCM (forward, sideways) that changes nothing
+    gain: 2.0                # m of landing per m of DCM beyond the dead zone
+    until: 0.7               # share of the single support after which the landing stays
+    max_forward: 0.0         # m: forward and backward adaptation is off: it made the backward push
+    max_backward: 0.0        #   survived 1.6 N s instead of 1.9 (docs/design-notes.md, "Closed-loop balance")
+    max_outward: 0.04        # m (inward: down to the planner's min_spacing)
+    rest_steps: 1            # steps after a moved landing that are not moved
+    early_touchdown_from: 0.5      # share of the single support: from the swing's descent on (before it, a sole
+                                   # lagging its goal at lift-off looks the same)
+    early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's
+    early_touchdown_below_plan: 0.008  # height and this far below its plan has touched down early: it is held
   gyro_damping:              # modules/gyro_damping.py: leg goals offset against the torso's rotation (IMU)
     enabled: true
     gains: {hip_roll: 0.0175, knee: 0.0, ank_pitch: 0.045, ank_roll: 0.035}   # rad per rad/s (ROBOTIS': 0.05 x 0.35, 0.9, 0.7)

@@ -46,7 +46,8 @@ class TrialResult:
     max_tilt_deg: float
     goal_error_m: float = None
     goal_error_deg: float = None
-    details: dict = field(default_factory=dict)
+    details: dict = field(default_factory=dict)   # 'adapted': (walk id, step) -> the landing's offset (odom
+    #                                               m); 'early_touchdowns': the (walk id, step)s held
 
 
 def _world_stance(truth):
@@ -59,7 +60,8 @@ def _world_stance(truth):
 def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=0.8, stand_until=9.0,
               observe=3.0, tolerances=(0.03, 3.0)):
     """One push of ``impulse`` N s in ``case``; ``walking_overrides`` (a dict merged into the
-    walking config of every module that reads it) selects e.g. the closed loop."""
+    walking config of every module that reads it) selects e.g. the closed loop. The result's
+    details hold the landings the step adaptation moved and the early touch-downs it held."""
     model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
     hardware = build_hardware(model, load_hardware_config())
     manager_cfg = cfg.load_yaml('manager.yaml')['manager']
@@ -72,6 +74,7 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
     walker, navigator = c.modules['walking_module'], c.modules['navigator']
     world = hardware.world
     max_tilt, touched = 0.0, set()
+    adapted, held = {}, set()          # (walk id, step) -> the landing's offset; steps held at an early touch-down
 
     def step():
         nonlocal max_tilt
@@ -82,6 +85,10 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         truth = world.ground_truth()
         max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth.torso_pose[2, 2])))))
         touched.update(truth.non_sole_contacts)
+        if walker.walk is not None:
+            for k, (_, offset) in (walker.walk.adapted or {}).items():
+                adapted[(walker.walk_id, k)] = [float(v) for v in offset]
+            held.update((walker.walk_id, k) for k in (walker.walk.early_touchdown or {}))
         return truth
 
     def push():
@@ -89,63 +96,68 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         force = impulse / duration
         world.push((force * dx, force * dy, 0.0), duration)
 
-    try:
-        step()
-        manager.submit(lambda: (c.send_command('stand_module', 'stand'), c.enable_module('stand_module')))
-        while manager.now < stand_until:
-            truth = step()
-        start = _world_stance(truth)
-        if case.activity == 'stand':
-            push()
-            end_at = manager.now + observe
-            while manager.now < end_at and not touched:
+    def trial():
+            step()
+            manager.submit(lambda: (c.send_command('stand_module', 'stand'), c.enable_module('stand_module')))
+            while manager.now < stand_until:
                 truth = step()
-            if manager.now < end_at:
+            start = _world_stance(truth)
+            if case.activity == 'stand':
+                push()
+                end_at = manager.now + observe
+                while manager.now < end_at and not touched:
+                    truth = step()
+                if manager.now < end_at:
+                    return TrialResult(impulse, False, 'fell: %s touched the ground' % sorted(touched), max_tilt)
+                ok = max_tilt < MAX_TILT_DEG
+                return TrialResult(impulse, ok, '' if ok else 'tilted %.1f deg' % max_tilt, max_tilt)
+            if case.activity == 'walk_in_place':
+                manager.submit(lambda: (c.send_command('walking_module', 'start'), c.enable_module('walking_module')))
+                goal = None
+            else:
+                goal = (forward_goal, 0.0, 0.0)
+                manager.submit(lambda: c.send_command('navigator', NavigationGoal(*goal, frame='stance')))
+            while walker.plan is None and manager.now < stand_until + 5.0:
+                step()
+            plan = walker.plan
+            target = next((p for p in plan.phases if p.kind == 'ss' and p.step_index >= case.from_step
+                           and p.support.side == case.support), None)
+            if target is None:
+                raise ValueError('the walk has no single support on the %s foot from step %d'
+                                 % (case.support, case.from_step))
+            push_at = target.start + case.fraction * target.duration
+            while walker.plan is not None and walker.t < push_at - 1e-9 and not touched:
+                step()
+            push()
+            deadline = manager.now + 60.0
+            while manager.now < deadline and not touched:
+                running = walker.plan is not None or (goal is not None and navigator.is_running())
+                if not running:
+                    break
+                step()
+            settle = manager.now + 0.5
+            while manager.now < settle and not touched:
+                truth = step()
+            if touched:
                 return TrialResult(impulse, False, 'fell: %s touched the ground' % sorted(touched), max_tilt)
-            ok = max_tilt < MAX_TILT_DEG
-            return TrialResult(impulse, ok, '' if ok else 'tilted %.1f deg' % max_tilt, max_tilt)
-        if case.activity == 'walk_in_place':
-            manager.submit(lambda: (c.send_command('walking_module', 'start'), c.enable_module('walking_module')))
-            goal = None
-        else:
-            goal = (forward_goal, 0.0, 0.0)
-            manager.submit(lambda: c.send_command('navigator', NavigationGoal(*goal, frame='stance')))
-        while walker.plan is None and manager.now < stand_until + 5.0:
-            step()
-        plan = walker.plan
-        target = next((p for p in plan.phases if p.kind == 'ss' and p.step_index >= case.from_step
-                       and p.support.side == case.support), None)
-        if target is None:
-            raise ValueError('the walk has no single support on the %s foot from step %d'
-                             % (case.support, case.from_step))
-        push_at = target.start + case.fraction * target.duration
-        while walker.plan is not None and walker.t < push_at - 1e-9 and not touched:
-            step()
-        push()
-        deadline = manager.now + 60.0
-        while manager.now < deadline and not touched:
-            running = walker.plan is not None or (goal is not None and navigator.is_running())
-            if not running:
-                break
-            step()
-        settle = manager.now + 0.5
-        while manager.now < settle and not touched:
-            truth = step()
-        if touched:
-            return TrialResult(impulse, False, 'fell: %s touched the ground' % sorted(touched), max_tilt)
-        if max_tilt >= MAX_TILT_DEG:
-            return TrialResult(impulse, False, 'tilted %.1f deg' % max_tilt, max_tilt)
-        if goal is None:
-            return TrialResult(impulse, True, '', max_tilt)
-        end = _world_stance(truth)
-        c0, s0 = math.cos(start[2]), math.sin(start[2])
-        expected = start[:2] + np.array([c0 * goal[0] - s0 * goal[1], s0 * goal[0] + c0 * goal[1]])
-        error = float(np.hypot(*(end[:2] - expected)))
-        error_deg = abs(math.degrees(wrap_angle(end[2] - start[2] - goal[2])))
-        ok = navigator.state == 'succeeded' and error <= tolerances[0] and error_deg <= tolerances[1]
-        reason = '' if ok else 'goal: navigator %s (%s), true end %.1f mm and %.2f deg from it' % (
-            navigator.state, navigator.reason, 1e3 * error, error_deg)
-        return TrialResult(impulse, ok, reason, max_tilt, error, error_deg)
+            if max_tilt >= MAX_TILT_DEG:
+                return TrialResult(impulse, False, 'tilted %.1f deg' % max_tilt, max_tilt)
+            if goal is None:
+                return TrialResult(impulse, True, '', max_tilt)
+            end = _world_stance(truth)
+            c0, s0 = math.cos(start[2]), math.sin(start[2])
+            expected = start[:2] + np.array([c0 * goal[0] - s0 * goal[1], s0 * goal[0] + c0 * goal[1]])
+            error = float(np.hypot(*(end[:2] - expected)))
+            error_deg = abs(math.degrees(wrap_angle(end[2] - start[2] - goal[2])))
+            ok = navigator.state == 'succeeded' and error <= tolerances[0] and error_deg <= tolerances[1]
+            reason = '' if ok else 'goal: navigator %s (%s), true end %.1f mm and %.2f deg from it' % (
+                navigator.state, navigator.reason, 1e3 * error, error_deg)
+            return TrialResult(impulse, ok, reason, max_tilt, error, error_deg)
+    try:
+        result = trial()
+        result.details['adapted'] = adapted
+        result.details['early_touchdowns'] = sorted(held)
+        return result
     finally:
         manager.close()
         hardware.close()

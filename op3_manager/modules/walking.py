@@ -30,6 +30,7 @@ from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
+from op3_manager.modules.disturbance_observer import DisturbanceObserver
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes_and_centres, straight_plan)
 from op3_manager.modules.gyro_damping import GyroDamping
@@ -37,13 +38,14 @@ from op3_manager.modules.kinematic_control import KinematicController, TaskTarge
 from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
+from op3_manager.modules.step_adaptation import landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
                                                velocity_steps)
 from op3_manager.modules.walking_params import WalkingParams
 from op3_manager.robot.geometry import pose_matrix
-from op3_manager.robot.kinematics import Kinematics, wrap_angle, yaw_of
+from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,11 @@ class WalkState:
     unsolved: int = 0               # MPC solves that did not converge
     estimator: CoMEstimator = None
     estimated: tuple = None         # this cycle's estimate (position, velocity), when one is used
+    observer: DisturbanceObserver = None   # with step adaptation
+    observed_root: str = None       # the sole the observer's measured CoM was last rooted at
+    disturbance: object = None      # this cycle's Disturbance (step adaptation)
+    adapted: dict = None            # step index -> (its planned Footstep, the offset applied, odom m)
+    early_touchdown: dict = None    # step index -> the swing sole's odom pose (4x4) held from its early touch-down
     touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
     done_at: float = None           # s: when the plan's time ran out (the settle before done)
     sample_base: int = 0            # the cycle of the first ZMP sample kept
@@ -314,6 +321,9 @@ class WalkingModule(MotionModule):
         self.walk.unsolved = 0
         self.walk.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
                                            self.p.bias_time_constant)
+        o = self.p.observer
+        self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles, o.velocity_filter,
+                                                 o.bias_time_constant)
         self._sample_plan(0)
         self.walk.replanned_phase = 0
         self.walk.touchdown = None
@@ -467,6 +477,11 @@ class WalkingModule(MotionModule):
         if self.p.mpc_state in ('measured', 'estimated'):
             self._estimate(q, sensors)
             self._measured_state()
+        if self.p.step_adaptation.enabled and _imu_quaternion(sensors) is not None:
+            # without an IMU (the in-memory backend) nothing measures the torso's tilt, and its
+            # ideal servos do not lag: the observer's model is the physical robot's
+            self._observe(q, sensors)
+            self._adapt_step()
         zmp, zmp_ref = self._mpc()
         com_ref = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0], self.walk.com_height])
         com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])
@@ -514,6 +529,47 @@ class WalkingModule(MotionModule):
         predicted = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0]])
         self.walk.estimated = self.walk.estimator.update(com[:2], predicted if corrected else None)
 
+    def _observe(self, q, sensors):
+        """The disturbance (disturbance_observer.py): the measured CoM (the leg chain from the
+        root sole and the IMU, placed by that sole's odom pose) against the MPC's CoM of the
+        observer's lag, kept continuous when the root sole changes."""
+        root, _ = self._root(self.plan.phase_at(self.walk.t))
+        imu = _imu_quaternion(sensors)
+        com = measured_com(self.kin.support_task(q, root.side), self.walk.feet[root.side], imu)
+        walk = self.walk
+        if walk.observed_root is not None and walk.observed_root != root.side:
+            before = measured_com(self.kin.support_task(q, walk.observed_root), walk.feet[walk.observed_root], imu)
+            walk.observer.rebase(com[:2] - before[:2])
+        walk.observed_root = root.side
+        position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]])
+        velocity = np.array([walk.lip_state[0][1], walk.lip_state[1][1]])
+        walk.disturbance = walk.observer.update(com[:2], position, velocity)
+
+    def _adapt_step(self):
+        """Step adaptation (step_adaptation.py): in the first part of a single support the
+        landing under way follows the disturbance's DCM; the plan is re-made from that step on
+        (the steps after it as they were) and the MPC re-plans over the moved foot."""
+        phase = self.plan.phase_at(self.walk.t)
+        params = self.p.step_adaptation
+        if phase.kind != 'ss' or phase.step_index < 0 or self.walk.t - phase.start > params.until * phase.duration:
+            return
+        k = phase.step_index
+        if k in (self.walk.early_touchdown or {}):
+            return
+        if self.walk.adapted is None:
+            self.walk.adapted = {}
+        if any(k - rest in self.walk.adapted for rest in range(1, params.rest_steps + 1)):
+            return          # the steps after a moved one: the robot swings back from its recovery
+        planned, previous = self.walk.adapted.get(k, (self.plan.steps[k], np.zeros(2)))
+        offset = landing_offset(self.walk.disturbance.dcm, phase.support, planned, previous, params,
+                                self.limits.min_spacing)
+        if np.max(np.abs(offset - previous)) < 1e-3:
+            return
+        self.walk.adapted[k] = (planned, offset)
+        moved = replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1]))
+        self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
+        self._sample_plan(self.walk.cycle)
+
     def _measured_state(self):
         """The MPC's state from the estimate (raw with ``mpc_state: measured``, less its slow
         bias with ``estimated``). ``measured_gain`` in [0, 1] blends it into the MPC's own
@@ -540,9 +596,18 @@ class WalkingModule(MotionModule):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
         if phase.kind == 'ss':
             self.walk.touchdown = None
+            held = (self.walk.early_touchdown or {}).get(phase.step_index)
+            if held is not None:
+                return phase.support, held, np.zeros(4)
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, self.p.swing_height,
                                   self.walk.t - phase.start, phase.duration, self.p.swing_lead)
-            return phase.support, pose_matrix(pos[:3], pos[3]), vel
+            target = pose_matrix(pos[:3], pos[3])
+            if self.p.step_adaptation.enabled and self._sensors and 'imu_qw' in self._sensors and \
+                    self.walk.t - phase.start >= self.p.step_adaptation.early_touchdown_from * phase.duration and \
+                    self._swing_on_ground(q, phase, pos[2]):
+                self._hold_early_touchdown(phase, q)
+                return phase.support, self.walk.early_touchdown[phase.step_index], np.zeros(4)
+            return phase.support, target, vel
         root, previous = self._root(phase)
         first_cycle = self.walk.touchdown is None or self.walk.touchdown[0] is not phase
         since = self.walk.t - phase.start - self.p.landing_measure_at * phase.duration
@@ -561,6 +626,36 @@ class WalkingModule(MotionModule):
             task = self.kin.support_task(self._commanded_q(q), root.side)
             self.walk.touchdown = (phase, self.walk.feet[root.side] @ task.swing_pose)
         return root, self.walk.touchdown[1], np.zeros(4)
+
+    def _swing_on_ground(self, q, phase, planned_height):
+        """Whether the swing sole, measured (the leg chain and the IMU's vertical), is down to
+        the support sole's height (within ``early_touchdown_height``) and below its plan's
+        ``planned_height`` (m) by ``early_touchdown_below_plan`` (a swing that lags its plan is
+        above it on the way down)."""
+        frames = self.kin.frames(q)
+        imu = matrix_from_quaternion(_imu_quaternion(self._sensors))
+        up = (imu @ frames[self.kin.link_index[self.robot.config['imu_link']], :3, :3].T).T[:, 2]   # torso axes
+        swing = 'right' if phase.support.side == 'left' else 'left'
+        rise = up @ (frames[self.kin.sole_index[swing], :3, 3] - frames[self.kin.sole_index[phase.support.side], :3, 3])
+        params = self.p.step_adaptation
+        return rise < params.early_touchdown_height and planned_height - rise > params.early_touchdown_below_plan
+
+    def _hold_early_touchdown(self, phase, q):
+        """The swing sole touched the ground before its plan (a push tipped the robot toward it):
+        it stays where the controller has it (no more sliding along the ground), and the step is
+        re-planned to land there, so that the ZMP's next box is under it."""
+        k = phase.step_index
+        task = self.kin.support_task(self._commanded_q(q), phase.support.side)
+        held = self.walk.feet[phase.support.side] @ task.swing_pose
+        if self.walk.early_touchdown is None:
+            self.walk.early_touchdown = {}
+        self.walk.early_touchdown[k] = held
+        step = self.plan.steps[k]
+        moved = replace(step, x=float(held[0, 3]), y=float(held[1, 3]), yaw=float(yaw_of(held)))
+        self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
+        self._sample_plan(self.walk.cycle)
+        self.publish_status(STATUS_INFO, 'walking: step %d touched down early (at %.0f %% of its swing): held there'
+                            % (k, 100.0 * (self.walk.t - phase.start) / phase.duration))
 
     def _commanded_q(self, q):
         out = q.copy()

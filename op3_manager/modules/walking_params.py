@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import strict_values
+from op3_manager.modules.step_adaptation import StepAdaptationParams
 
 MPC_STATES = ('prediction', 'measured', 'estimated')
 FOOTSTEP_FEEDBACK = ('planned', 'measured')
@@ -23,6 +24,14 @@ class GyroDampingParams:
 
 
 @dataclass(frozen=True)
+class ObserverParams:
+    """The disturbance observer of the step adaptation (disturbance_observer.py)."""
+    lag_cycles: int              # cycles the measured CoM follows the command by
+    velocity_filter: float       # low-pass factor of the measured CoM's velocity
+    bias_time_constant: float    # s: the bias follows the disturbance this slowly
+
+
+@dataclass(frozen=True)
 class WalkingParams:
     lip_height: float               # m, the LIP's CoM height
     gravity: float                  # m/s^2
@@ -34,6 +43,8 @@ class WalkingParams:
     measured_gain: float            # share of the estimate blended into the MPC's state
     measured_velocity_filter: float  # low-pass factor of the measured CoM's velocity
     bias_time_constant: float       # s, the estimate's bias against the prediction
+    observer: ObserverParams
+    step_adaptation: StepAdaptationParams
     gyro_damping: GyroDampingParams
     t_ss: float                     # s, single support
     t_ds: float                     # s, double support
@@ -58,6 +69,13 @@ class WalkingParams:
         v = strict_values(cls, section, where)
         v['gyro_damping'] = GyroDampingParams(**strict_values(GyroDampingParams, v['gyro_damping'],
                                                               where + '.gyro_damping'))
+        o = strict_values(ObserverParams, v['observer'], where + '.observer')
+        v['observer'] = ObserverParams(int(o['lag_cycles']), float(o['velocity_filter']),
+                                       float(o['bias_time_constant']))
+        a = strict_values(StepAdaptationParams, v['step_adaptation'], where + '.step_adaptation')
+        a = {k: (int(x) if k == 'rest_steps' else bool(x) if k == 'enabled' else
+                 tuple(float(y) for y in x) if k == 'dead_zone' else float(x)) for k, x in a.items()}
+        v['step_adaptation'] = StepAdaptationParams(**a)
         v['arm_swing'] = ArmSwing(**{k: float(x) for k, x in strict_values(ArmSwing, v['arm_swing'],
                                                                            where + '.arm_swing').items()})
         for name in ('lip_height', 'gravity', 'beta', 'measured_gain', 'measured_velocity_filter', 'bias_time_constant',
