@@ -50,10 +50,10 @@ walking:
     dead_zone: [0.02, 0.008] # m of the disturbance's DCM (forward, sideways) that changes nothing
     gain: 2.0                # m of landing per m of DCM beyond the dead zone
     until: 0.7               # share of the single support after which the landing stays
-    max_forward: 0.0         # m: forward and backward adaptation is off: it made the backward push
-    max_backward: 0.0        #   survived 1.6 N s instead of 1.9 (docs/design-notes.md, "Closed-loop balance")
+    max_forward: 0.04        # m
+    max_backward: 0.04       # m
     max_outward: 0.04        # m (inward: down to the planner's min_spacing)
-    rest_steps: 1            # steps after a moved landing that are not moved
+    rest_steps: 1            # steps after a moved landing that are not moved (the DCM swinging back from it)
     early_touchdown_from: 0.5      # share of the single support: from the swing's descent on (before it, a sole
                                    # lagging its goal at lift-off looks the same)
     early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's

@@ -8,10 +8,15 @@ re-plans the CoM over the moved foot. Only in the first ``until`` share of a sin
 (a later change cannot be stepped), never back toward the plan within a step (a ratchet: the
 DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
 outward beyond the landing's own place, and inward no closer to the support foot than the
-planner's minimum spacing. The dead zones keep an undisturbed walk's landings as planned: the
-disturbance of an undisturbed walk stays within +-1.5 cm (x, the torso's pitch each step) and
-+-0.5 cm (y). Frames: odom for the disturbance and the offset; the support sole's axes for
-the limits. Units: m.
+planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
+DCM swings back from the recovery, and following that swing moved the next foot the other way
+(pushes survived fell from 1.85 to 1.65 N s in one case). The dead zones keep an undisturbed
+walk's landings as planned: the disturbance of an undisturbed walk stays within +-1.5 cm (x, the
+torso's pitch each step) and +-0.5 cm (y).
+The walking module also holds a swing sole that touches down early (the robot tipped toward it),
+measured from the leg chain and the IMU's vertical (``early_touchdown_*``): it stays where it is
+instead of sliding on along its swing. Frames: odom for the disturbance and the offset; the
+support sole's axes for the limits. Units: m.
 """
 import math
 from dataclasses import dataclass
