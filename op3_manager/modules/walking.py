@@ -9,7 +9,10 @@ Each cycle: the ZMP box of the horizon from the plan (the support foot's box in 
 moving between the feet in double support), the IS-MPC of both axes (lip_mpc.py), the LIP
 integrated over one sample with the first ZMP -> the CoM reference (position, velocity); the
 swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms swing at the
-gait frequency, opposite to the legs.
+gait frequency, opposite to the legs. With the IMU: gyro damping on the leg goals
+(gyro_damping.py), and the step adaptation (step_adaptation.py): before the MPC, the disturbance
+(disturbance_observer.py) may move the landing under way, and a swing sole measured on the
+ground early is held there.
 Commands: ``start`` (the configured straight walk from the current stance: the sequencer's
 demonstration), ``stop`` (finish the current step, close the feet, stop); a ``WalkGoal``
 (planner.py: walk to a pose in odom), refused with the planner's reason when it cannot be
