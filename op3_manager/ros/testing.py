@@ -1,13 +1,36 @@
-"""Helpers for the rostest nodes: wait for messages, collect them, watch /robotis/status."""
+"""Helpers for the rostest nodes: wait for messages, collect them, watch /robotis/status, and
+read the ground truth's poses (world frame; m, rad, degrees where named)."""
+import math
 import sys
 import threading
 import time
 import unittest
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import rospy
 
 from op3_manager.msg import StatusMsg
+from op3_manager.robot.kinematics import matrix_from_quaternion, yaw_of
+
+
+def tilt_deg(pose_msg):
+    """The tilt (degrees) of a PoseStamped's orientation from upright: its z axis against the vertical."""
+    o = pose_msg.pose.orientation
+    return math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (o.x * o.x + o.y * o.y)))))
+
+
+def _yaw(q):
+    return yaw_of(matrix_from_quaternion([q.x, q.y, q.z, q.w]))
+
+
+def stance(soles_msg):
+    """(x, y, yaw) of the true midpoint of the soles, and the two soles' (x, y, yaw), from
+    /op3/ground_truth/soles (a PoseArray: left, right; world)."""
+    feet = [(p.position.x, p.position.y, _yaw(p.orientation)) for p in soles_msg.poses]
+    (lx, ly, lyaw), (rx, ry, ryaw) = feet
+    yaw = math.atan2(math.sin(lyaw) + math.sin(ryaw), math.cos(lyaw) + math.cos(ryaw))
+    return np.array([0.5 * (lx + rx), 0.5 * (ly + ry), yaw]), feet
 
 
 class Collector:

@@ -23,7 +23,7 @@ from std_srvs.srv import Empty
 
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, walk_under_way
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, tilt_deg, walk_under_way
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 from op3_manager.tools.push import link_com
 from op3_manager.tools.walk_to import goal_message
@@ -31,11 +31,6 @@ from op3_manager.tools.walk_to import goal_message
 TILT_LIMIT_DEG = float(config.load_yaml('walking.yaml')['fall_guard']['tilt_deg'])
 DETECTION_S = 0.2
 TIMEOUT = 300.0
-
-
-def tilt_deg(pose_msg):
-    o = pose_msg.pose.orientation
-    return math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (o.x * o.x + o.y * o.y)))))
 
 
 class Fall(unittest.TestCase):

@@ -31,26 +31,14 @@ from std_msgs.msg import String
 
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToActionGoal, WalkToActionResult
-from op3_manager.robot.kinematics import matrix_from_quaternion, wrap_angle, yaw_of
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, walk_under_way
+from op3_manager.robot.kinematics import wrap_angle
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, stance, walk_under_way
 from op3_manager.tools.walk_to import goal_message
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
 EVALUATION = config.load_yaml('evaluation.yaml')
 JUDGE = EVALUATION['evaluation']                   # fall and ZMP bounds, as the manager's judge uses them
 TARGETS = EVALUATION['targets']['navigation']      # goal and odometry tolerances
-
-
-def _yaw(q):
-    return yaw_of(matrix_from_quaternion([q.x, q.y, q.z, q.w]))
-
-
-def stance(soles_msg):
-    """(x, y, yaw) of the true midpoint of the soles, and the two soles' (x, y, yaw), world."""
-    feet = [(p.position.x, p.position.y, _yaw(p.orientation)) for p in soles_msg.poses]
-    (lx, ly, lyaw), (rx, ry, ryaw) = feet
-    yaw = math.atan2(math.sin(lyaw) + math.sin(ryaw), math.cos(lyaw) + math.cos(ryaw))
-    return np.array([0.5 * (lx + rx), 0.5 * (ly + ry), yaw]), feet
 
 
 def compose(base, rel):

@@ -20,7 +20,7 @@ from std_msgs.msg import String
 
 from op3_manager import config
 from op3_manager.msg import Push, WalkToAction
-from op3_manager.ros.testing import Collector, run_rostest_case
+from op3_manager.ros.testing import Collector, run_rostest_case, stance, tilt_deg
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 from op3_manager.tools.push import link_com
 from op3_manager.tools.walk_to import goal_message
@@ -30,23 +30,6 @@ DURATION = 0.1
 MAX_TILT_DEG = float(config.load_yaml('evaluation.yaml')['evaluation']['max_tilt_deg'])
 GOAL_X = 0.8
 CYCLE = 0.008
-
-
-def tilt_deg(pose_msg):
-    o = pose_msg.pose.orientation
-    return math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (o.x * o.x + o.y * o.y)))))
-
-
-def yaw_of(pose):
-    o = pose.orientation
-    return math.atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))
-
-
-def stance(soles_msg):
-    """(x, y, yaw) of the true soles' midpoint (world)."""
-    left, right = soles_msg.poses
-    yaw = math.atan2(math.sin(yaw_of(left)) + math.sin(yaw_of(right)), math.cos(yaw_of(left)) + math.cos(yaw_of(right)))
-    return 0.5 * (left.position.x + right.position.x), 0.5 * (left.position.y + right.position.y), yaw
 
 
 class WalkingPush(unittest.TestCase):
@@ -73,7 +56,7 @@ class WalkingPush(unittest.TestCase):
         self.client.send_goal(goal_message(GOAL_X, 0.0, 0.0, relative=True, sit=False))
         first = self.com_reference.wait_for(lambda m: True, 120.0)
         self.assertIsNotNone(first, 'the walk did not start')
-        start = stance(self.soles.last())
+        start, _ = stance(self.soles.last())
         plan = self.footsteps.wait_for(lambda m: True, 10.0, first_steps)
         self.assertIsNotNone(plan, 'no footsteps published')
         steps = plan.poses
@@ -109,7 +92,7 @@ class WalkingPush(unittest.TestCase):
               % (1e3 * moved, tilt, result.reason or 'goal reached'))
         self.assertGreater(moved, 0.01, 'the pushed step was not moved outward')
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.SUCCEEDED, result.reason)
-        end = stance(self.soles.last())
+        end, _ = stance(self.soles.last())
         c, s = math.cos(start[2]), math.sin(start[2])
         error = math.hypot(end[0] - start[0] - c * GOAL_X, end[1] - start[1] - s * GOAL_X)
         error_deg = abs(math.degrees(math.atan2(math.sin(end[2] - start[2]), math.cos(end[2] - start[2]))))
