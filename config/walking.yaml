@@ -47,17 +47,21 @@ walking:
     bias_time_constant: 1.0  # s: the bias (the servos' steady give) follows the disturbance this slowly
   step_adaptation:           # modules/step_adaptation.py: the landing under way moved by the observer's disturbance
     enabled: true
-    dead_zone: [0.02, 0.008] # m of the disturbance's DCM (forward, sideways) that changes nothing
+    dead_zone: [0.025, 0.012] # m of the disturbance's DCM (forward, sideways) that changes nothing (undisturbed:
+                             # up to 2.2 and 0.9-1.0 cm, walking by velocity at 0.15 m/s)
     gain: 2.0                # m of landing per m of DCM beyond the dead zone
     until: 0.7               # share of the single support after which the landing stays
     max_forward: 0.04        # m
     max_backward: 0.04       # m
     max_outward: 0.04        # m (inward: down to the planner's min_spacing)
+    max_turn: 0.05           # rad: turning steps are not moved (the soles' slip in yaw shows as 1.5 cm of DCM)
     rest_steps: 1            # steps after a moved landing that are not moved (the DCM swinging back from it)
-    early_touchdown_from: 0.5      # share of the single support: from the swing's descent on (before it, a sole
-                                   # lagging its goal at lift-off looks the same)
+    early_touchdown_moved: 0.01    # m: in a step the adaptation moved this far at least,
+    early_touchdown_from: 0.5      # from this share of the single support on (the
+                                   # descent; before it, a sole lagging its goal at lift-off looks the same)
     early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's
     early_touchdown_below_plan: 0.008  # height and this far below its plan has touched down early: it is held
+    early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
   gyro_damping:              # modules/gyro_damping.py: leg goals offset against the torso's rotation (IMU)
     enabled: true
     gains: {hip_roll: 0.0175, knee: 0.0, ank_pitch: 0.045, ank_roll: 0.035}   # rad per rad/s (ROBOTIS': 0.05 x 0.35, 0.9, 0.7)

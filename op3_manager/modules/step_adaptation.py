@@ -11,11 +11,14 @@ outward beyond the landing's own place, and inward no closer to the support foot
 planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
 DCM swings back from the recovery, and following that swing moved the next foot the other way
 (pushes survived fell from 1.85 to 1.65 N s in one case). The dead zones keep an undisturbed
-walk's landings as planned: the disturbance of an undisturbed walk stays within +-1.5 cm (x, the
-torso's pitch each step) and +-0.5 cm (y).
+walk's landings as planned: the disturbance of an undisturbed walk stays within 1.5 cm (x, the
+torso's pitch each step) and 0.5 cm (y) in the goal walks, 2.2 cm and 0.9 cm in the quicker steps
+of a 0.15 m/s walk by velocity.
 The walking module also holds a swing sole that touches down early (the robot tipped toward it),
-measured from the leg chain and the IMU's vertical (``early_touchdown_*``): it stays where it is
-instead of sliding on along its swing. Frames: odom for the disturbance and the offset; the
+measured from the leg chain and the IMU's vertical (``early_touchdown_*``), in a step the
+adaptation has moved: it stays where it is instead of sliding on along its swing. Turning steps
+are not moved: turning in place at 0.5 rad/s, the soles' slip in yaw alone shows 1.5 cm of
+sideways DCM. Frames: odom for the disturbance and the offset; the
 support sole's axes for the limits. Units: m.
 """
 import math
@@ -33,11 +36,14 @@ class StepAdaptationParams:
     max_forward: float      # m, the landing moved at most this far forward
     max_backward: float     # m, backward
     max_outward: float      # m, away from the support foot
+    max_turn: float         # rad: a step turning more than this is not moved
     rest_steps: int         # steps after a moved landing that are not moved (the DCM swinging back from it)
+    early_touchdown_moved: float   # m: in a step the adaptation moved this far at least
     early_touchdown_from: float    # share of the single support from which a touch-down can be early (the swing
     #                                descends; before, the swing sole's lag behind its goal looks the same)
     early_touchdown_below_plan: float   # m: and measured this far below its plan's height
     early_touchdown_height: float  # m: the swing sole measured this close to the support sole's height is down
+    early_touchdown_cycles: int    # for this many cycles in a row
 
 
 def landing_offset(dcm_disturbance, support, landing, previous, params, min_spacing):

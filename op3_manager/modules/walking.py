@@ -80,6 +80,7 @@ class WalkState:
     disturbance: object = None      # this cycle's Disturbance (step adaptation)
     adapted: dict = None            # step index -> (its planned Footstep, the offset applied, odom m)
     early_touchdown: dict = None    # step index -> the swing sole's odom pose (4x4) held from its early touch-down
+    down_cycles: int = 0            # consecutive cycles the swing sole has been measured down early
     touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
     done_at: float = None           # s: when the plan's time ran out (the settle before done)
     sample_base: int = 0            # the cycle of the first ZMP sample kept
@@ -559,6 +560,8 @@ class WalkingModule(MotionModule):
         k = phase.step_index
         if k in (self.walk.early_touchdown or {}):
             return
+        if abs(wrap_angle(phase.swing_to.yaw - phase.swing_from.yaw)) > params.max_turn:
+            return          # a turning step: its disturbance is the soles' slip in yaw, not a push
         if self.walk.adapted is None:
             self.walk.adapted = {}
         if any(k - rest in self.walk.adapted for rest in range(1, params.rest_steps + 1)):
@@ -568,6 +571,10 @@ class WalkingModule(MotionModule):
                                 self.limits.min_spacing)
         if np.max(np.abs(offset - previous)) < 1e-3:
             return
+        if k not in self.walk.adapted:
+            dcm = self.walk.disturbance.dcm
+            self.publish_status(STATUS_INFO, 'walking: a push (DCM %.1f, %.1f cm off the plan): step %d moved %.1f, '
+                                '%.1f cm' % (100 * dcm[0], 100 * dcm[1], k, 100 * offset[0], 100 * offset[1]))
         self.walk.adapted[k] = (planned, offset)
         moved = replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1]))
         self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
@@ -605,9 +612,16 @@ class WalkingModule(MotionModule):
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, self.p.swing_height,
                                   self.walk.t - phase.start, phase.duration, self.p.swing_lead)
             target = pose_matrix(pos[:3], pos[3])
-            if self.p.step_adaptation.enabled and self._sensors and 'imu_qw' in self._sensors and \
-                    self.walk.t - phase.start >= self.p.step_adaptation.early_touchdown_from * phase.duration and \
-                    self._swing_on_ground(q, phase, pos[2]):
+            params = self.p.step_adaptation
+            moved = (self.walk.adapted or {}).get(phase.step_index)
+            # only in a step a push has moved
+            pushed = moved is not None and float(np.max(np.abs(moved[1]))) >= params.early_touchdown_moved
+            down = pushed and self._sensors and 'imu_qw' in self._sensors and \
+                self.walk.t - phase.start >= params.early_touchdown_from * phase.duration and \
+                self._swing_on_ground(q, phase, pos[2])
+            self.walk.down_cycles = self.walk.down_cycles + 1 if down else 0
+            if self.walk.down_cycles >= params.early_touchdown_cycles:
+                self.walk.down_cycles = 0
                 self._hold_early_touchdown(phase, q)
                 return phase.support, self.walk.early_touchdown[phase.step_index], np.zeros(4)
             return phase.support, target, vel

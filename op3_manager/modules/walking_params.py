@@ -73,7 +73,7 @@ class WalkingParams:
         v['observer'] = ObserverParams(int(o['lag_cycles']), float(o['velocity_filter']),
                                        float(o['bias_time_constant']))
         a = strict_values(StepAdaptationParams, v['step_adaptation'], where + '.step_adaptation')
-        a = {k: (int(x) if k == 'rest_steps' else bool(x) if k == 'enabled' else
+        a = {k: (int(x) if k in ('rest_steps', 'early_touchdown_cycles') else bool(x) if k == 'enabled' else
                  tuple(float(y) for y in x) if k == 'dead_zone' else float(x)) for k, x in a.items()}
         v['step_adaptation'] = StepAdaptationParams(**a)
         v['arm_swing'] = ArmSwing(**{k: float(x) for k, x in strict_values(ArmSwing, v['arm_swing'],

@@ -62,7 +62,7 @@ def test_a_new_root_sole_does_not_show_as_a_disturbance():
     assert np.max(np.abs(d.velocity - expected.velocity)) < 1e-9
 
 
-PARAMS = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.0, 0.0, 0.04, 1, 0.5, 0.015, 0.005)
+PARAMS = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.0, 0.0, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3)
 SUPPORT = Footstep('left', 0.30, 0.0475)
 LANDING = Footstep('right', 0.36, -0.0475)
 
@@ -93,7 +93,7 @@ def test_the_landing_never_moves_back_toward_the_plan_within_a_step():
 
 
 def test_forward_limits_and_a_turned_support_foot():
-    params = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.03, 0.01, 0.04, 1, 0.5, 0.015, 0.005)
+    params = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.03, 0.01, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3)
     yaw = math.pi / 2                                            # the support foot faces +y of odom
     support = Footstep('left', 0.0, 0.0, yaw)
     landing = Footstep('right', 0.0475 * 2, 0.06, yaw)           # to its right (+x of odom), ahead
