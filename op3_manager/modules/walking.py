@@ -25,7 +25,7 @@ on the ground (at its odom pose as measured when it landed) and the IMU's orient
 taken relative to the IMU's yaw when odom was fixed.
 """
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -81,6 +81,8 @@ class WalkState:
     adapted: dict = None            # step index -> (its planned Footstep, the offset applied, odom m)
     early_touchdown: dict = None    # step index -> the swing sole's odom pose (4x4) held from its early touch-down
     down_cycles: int = 0            # consecutive cycles the swing sole has been measured down early
+    first_dcm: dict = field(default_factory=dict)   # step index -> the disturbance's DCM that first moved it
+    reported: set = field(default_factory=set)      # the moved steps told on /robotis/status
     touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
     done_at: float = None           # s: when the plan's time ran out (the settle before done)
     sample_base: int = 0            # the cycle of the first ZMP sample kept
@@ -555,9 +557,12 @@ class WalkingModule(MotionModule):
         (the steps after it as they were) and the MPC re-plans over the moved foot."""
         phase = self.plan.phase_at(self.walk.t)
         params = self.p.step_adaptation
-        if phase.kind != 'ss' or phase.step_index < 0 or self.walk.t - phase.start > params.until * phase.duration:
+        if phase.kind != 'ss' or phase.step_index < 0:
             return
         k = phase.step_index
+        if self.walk.t - phase.start > params.until * phase.duration:
+            self._report_adaptation(k)
+            return
         if k in (self.walk.early_touchdown or {}):
             return
         if abs(wrap_angle(phase.swing_to.yaw - phase.swing_from.yaw)) > params.max_turn:
@@ -572,13 +577,20 @@ class WalkingModule(MotionModule):
         if np.max(np.abs(offset - previous)) < 1e-3:
             return
         if k not in self.walk.adapted:
-            dcm = self.walk.disturbance.dcm
-            self.publish_status(STATUS_INFO, 'walking: a push (DCM %.1f, %.1f cm off the plan): step %d moved %.1f, '
-                                '%.1f cm' % (100 * dcm[0], 100 * dcm[1], k, 100 * offset[0], 100 * offset[1]))
+            self.walk.first_dcm[k] = self.walk.disturbance.dcm.copy()
         self.walk.adapted[k] = (planned, offset)
         moved = replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1]))
         self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
         self._sample_plan(self.walk.cycle)
+
+    def _report_adaptation(self, k):
+        """Once the landing of step ``k`` is settled: how far a push moved it, on /robotis/status."""
+        if k not in (self.walk.adapted or {}) or k in self.walk.reported:
+            return
+        self.walk.reported.add(k)
+        dcm, offset = self.walk.first_dcm[k], self.walk.adapted[k][1]
+        self.publish_status(STATUS_INFO, 'walking: a push (DCM %.1f, %.1f cm off the plan): step %d moved %.1f, %.1f cm'
+                            % (100 * dcm[0], 100 * dcm[1], k, 100 * offset[0], 100 * offset[1]))
 
     def _measured_state(self):
         """The MPC's state from the estimate (raw with ``mpc_state: measured``, less its slow
