@@ -9,17 +9,16 @@ re-plans the CoM over the moved foot. Only in the first ``until`` share of a sin
 DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
 outward beyond the landing's own place, and inward no closer to the support foot than the
 planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
-DCM swings back from the recovery, and following that swing moved the next foot the other way
-(pushes survived fell from 1.85 to 1.65 N s in one case). The dead zones keep an undisturbed
-walk's landings as planned: the disturbance of an undisturbed walk stays within 1.5 cm (x, the
-torso's pitch each step) and 0.5 cm (y) in the goal walks, 2.2 cm and 0.9 cm in the quicker steps
-of a 0.15 m/s walk by velocity.
+DCM swings back from the recovery (left free, a 1.45 N s push fell with the next two steps moved
+3 and 4 cm the other way). The dead zones keep an undisturbed walk's landings as planned: its
+disturbance stays within 1.5 cm (x, the torso's pitch each step) and 0.5 cm (y) in the goal
+walks, 2.2 cm and 1.0 cm in the quicker steps of a 0.15 m/s walk by velocity. Turning steps
+(``max_turn``) are not moved: turning in place at 0.5 rad/s, the soles' slip in yaw alone shows
+1.5 cm of sideways DCM.
 The walking module also holds a swing sole that touches down early (the robot tipped toward it),
 measured from the leg chain and the IMU's vertical (``early_touchdown_*``), in a step the
-adaptation has moved: it stays where it is instead of sliding on along its swing. Turning steps
-are not moved: turning in place at 0.5 rad/s, the soles' slip in yaw alone shows 1.5 cm of
-sideways DCM. Frames: odom for the disturbance and the offset; the
-support sole's axes for the limits. Units: m.
+adaptation has moved far enough: it stays where it is instead of sliding on along its swing.
+Frames: odom for the disturbance and the offset; the support sole's axes for the limits. Units: m.
 """
 import math
 from dataclasses import dataclass
