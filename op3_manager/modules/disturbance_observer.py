@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.modules.state_estimation import CoMEstimator
+
 
 @dataclass(frozen=True)
 class Disturbance:
@@ -30,15 +32,15 @@ class DisturbanceObserver:
         self.omega = float(omega)
         self.dt = float(dt)
         self.lag = int(lag_cycles)
-        self.alpha = float(velocity_filter)
+        self.velocity_filter = float(velocity_filter)
         self.bias_rate = 0.0 if bias_time_constant <= 0.0 else min(1.0, dt / float(bias_time_constant))
         self.reset()
 
     def reset(self):
         self.bias = np.zeros(2)
         self.offset = np.zeros(2)        # m: jumps of the measurement absorbed (a new root sole)
-        self.velocity = np.zeros(2)      # m/s, the measured CoM's, filtered
-        self._previous = None
+        # the measured CoM's filtered velocity (state_estimation's filter, without its bias)
+        self._measured = CoMEstimator(self.omega, self.dt, self.velocity_filter, 0.0)
         self._commands = deque(maxlen=self.lag + 1)     # (position, velocity) as commanded
 
     def rebase(self, jump):
@@ -49,10 +51,7 @@ class DisturbanceObserver:
     def update(self, measured, commanded_position, commanded_velocity):
         """This cycle's measured CoM (x, y) and the CoM the plan commands now (position, velocity);
         returns the Disturbance (zero until ``lag_cycles`` commands are known)."""
-        measured = np.asarray(measured, dtype=float)[:2] - self.offset
-        if self._previous is not None:
-            self.velocity += self.alpha * ((measured - self._previous) / self.dt - self.velocity)
-        self._previous = measured.copy()
+        measured, measured_velocity = self._measured.update(np.asarray(measured, dtype=float)[:2] - self.offset)
         self._commands.append((np.asarray(commanded_position, dtype=float)[:2].copy(),
                                np.asarray(commanded_velocity, dtype=float)[:2].copy()))
         if len(self._commands) <= self.lag:
@@ -62,5 +61,5 @@ class DisturbanceObserver:
         raw = measured - delayed_position
         self.bias += self.bias_rate * (raw - self.bias)
         position = raw - self.bias
-        velocity = self.velocity - delayed_velocity
+        velocity = measured_velocity - delayed_velocity
         return Disturbance(position, velocity, position + velocity / self.omega)
