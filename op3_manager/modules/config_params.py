@@ -28,6 +28,18 @@ def strict_values(cls, section, where):
     return {n: section[n] for n in names}
 
 
+def typed_values(cls, section, where):
+    """strict_values with each value turned into its field's type: bool, int, float, or a tuple
+    of floats (other types as they are)."""
+    values = strict_values(cls, section, where)
+    for f in dataclasses.fields(cls):
+        if f.type is tuple:
+            values[f.name] = tuple(float(x) for x in values[f.name])
+        elif f.type in (bool, int, float):
+            values[f.name] = f.type(values[f.name])
+    return values
+
+
 def check_keys(section, names, where):
     """Raise ConfigError naming ``where`` unless the mapping has exactly the keys ``names``."""
     if not isinstance(section, dict):

@@ -4,7 +4,7 @@ is a ConfigError at start-up naming the file, the section and the key. Units: m,
 from dataclasses import dataclass
 
 from op3_manager.errors import ConfigError
-from op3_manager.modules.config_params import strict_values
+from op3_manager.modules.config_params import strict_values, typed_values
 from op3_manager.modules.step_adaptation import StepAdaptationParams
 
 MPC_STATES = ('prediction', 'measured', 'estimated')
@@ -69,15 +69,10 @@ class WalkingParams:
         v = strict_values(cls, section, where)
         v['gyro_damping'] = GyroDampingParams(**strict_values(GyroDampingParams, v['gyro_damping'],
                                                               where + '.gyro_damping'))
-        o = strict_values(ObserverParams, v['observer'], where + '.observer')
-        v['observer'] = ObserverParams(int(o['lag_cycles']), float(o['velocity_filter']),
-                                       float(o['bias_time_constant']))
-        a = strict_values(StepAdaptationParams, v['step_adaptation'], where + '.step_adaptation')
-        a = {k: (int(x) if k in ('rest_steps', 'early_touchdown_cycles') else bool(x) if k == 'enabled' else
-                 tuple(float(y) for y in x) if k == 'dead_zone' else float(x)) for k, x in a.items()}
-        v['step_adaptation'] = StepAdaptationParams(**a)
-        v['arm_swing'] = ArmSwing(**{k: float(x) for k, x in strict_values(ArmSwing, v['arm_swing'],
-                                                                           where + '.arm_swing').items()})
+        v['observer'] = ObserverParams(**typed_values(ObserverParams, v['observer'], where + '.observer'))
+        v['step_adaptation'] = StepAdaptationParams(**typed_values(StepAdaptationParams, v['step_adaptation'],
+                                                                   where + '.step_adaptation'))
+        v['arm_swing'] = ArmSwing(**typed_values(ArmSwing, v['arm_swing'], where + '.arm_swing'))
         for name in ('lip_height', 'gravity', 'beta', 'measured_gain', 'measured_velocity_filter', 'bias_time_constant',
                      't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',
                      'landing_measure_at', 'settle_time'):
