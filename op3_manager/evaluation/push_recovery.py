@@ -86,9 +86,9 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth.torso_pose[2, 2])))))
         touched.update(truth.non_sole_contacts)
         if walker.walk is not None:
-            for k, (_, offset) in (walker.walk.adapted or {}).items():
-                adapted[(walker.walk_id, k)] = [float(v) for v in offset]
-            held.update((walker.walk_id, k) for k in (walker.walk.early_touchdown or {}))
+            for k, moved in walker.walk.adapted.items():
+                adapted[(walker.walk_id, k)] = [float(v) for v in moved.offset]
+            held.update((walker.walk_id, k) for k in walker.walk.early_touchdown)
         return truth
 
     def push():

@@ -45,6 +45,14 @@ class StepAdaptationParams:
     early_touchdown_cycles: int    # for this many cycles in a row
 
 
+@dataclass(frozen=True)
+class MovedStep:
+    """A landing the adaptation moved (odom frame; m)."""
+    planned: object         # the Footstep as planned
+    offset: np.ndarray      # (2,) the offset applied so far
+    dcm: np.ndarray         # (2,) the disturbance's DCM that first moved it
+
+
 def landing_offset(dcm_disturbance, support, landing, previous, params, min_spacing):
     """The offset (m, odom (x, y)) of the landing ``landing`` (a Footstep) of the swing foot
     beside ``support`` (a Footstep), from the disturbance's DCM (m, odom (x, y)) and the offset

@@ -41,7 +41,7 @@ from op3_manager.modules.kinematic_control import KinematicController, TaskTarge
 from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
-from op3_manager.modules.step_adaptation import landing_offset
+from op3_manager.modules.step_adaptation import MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
@@ -78,11 +78,11 @@ class WalkState:
     observer: DisturbanceObserver = None   # with step adaptation
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (step adaptation)
-    adapted: dict = None            # step index -> (its planned Footstep, the offset applied, odom m)
-    early_touchdown: dict = None    # step index -> the swing sole's odom pose (4x4) held from its early touch-down
+    adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
+    early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
+    #                                                      from its early touch-down
     down_cycles: int = 0            # consecutive cycles the swing sole has been measured down early
-    first_dcm: dict = field(default_factory=dict)   # step index -> the disturbance's DCM that first moved it
-    reported: set = field(default_factory=set)      # the moved steps told on /robotis/status
+    reported: set = field(default_factory=set)           # the moved steps told on /robotis/status
     touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
     done_at: float = None           # s: when the plan's time ran out (the settle before done)
     sample_base: int = 0            # the cycle of the first ZMP sample kept
@@ -139,7 +139,7 @@ class WalkingModule(MotionModule):
                           max_iter_inner=p.mpc_max_iter_inner)
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
-        self._imu_in_body = None
+        self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
 
     @property
     def t(self):
@@ -519,11 +519,15 @@ class WalkingModule(MotionModule):
 
     def _damp(self, q, sensors):
         """Gyro damping on the leg goals (gyro_damping.py): the IMU's rates in body_link axes."""
-        if self._imu_in_body is None:
-            self._imu_in_body = self.kin.link_pose(q, self.robot.config['imu_link'])[:3, :3]
-        omega = self._imu_in_body @ np.array([sensors['gyro_x'], sensors['gyro_y'], sensors['gyro_z']])
+        omega = self._imu_in_body(q) @ np.array([sensors['gyro_x'], sensors['gyro_y'], sensors['gyro_z']])
         for name, offset in self.gyro_damping.offsets(q, omega).items():
             self.result[name].goal_position += offset
+
+    def _imu_in_body(self, q):
+        """The IMU's axes in body_link's (3x3): the IMU is fixed to the torso, so any q gives it."""
+        if self._imu_rotation is None:
+            self._imu_rotation = self.kin.link_pose(q, self.robot.config['imu_link'])[:3, :3]
+        return self._imu_rotation
 
     def _estimate(self, q, sensors):
         """This cycle's measured CoM into the estimator (state_estimation.py: the leg chain from
@@ -563,32 +567,33 @@ class WalkingModule(MotionModule):
         if self.walk.t - phase.start > params.until * phase.duration:
             self._report_adaptation(k)
             return
-        if k in (self.walk.early_touchdown or {}):
+        if k in self.walk.early_touchdown:
             return
         if abs(wrap_angle(phase.swing_to.yaw - phase.swing_from.yaw)) > params.max_turn:
             return          # a turning step: its disturbance is the soles' slip in yaw, not a push
-        if self.walk.adapted is None:
-            self.walk.adapted = {}
         if any(k - rest in self.walk.adapted for rest in range(1, params.rest_steps + 1)):
             return          # the steps after a moved one: the robot swings back from its recovery
-        planned, previous = self.walk.adapted.get(k, (self.plan.steps[k], np.zeros(2)))
-        offset = landing_offset(self.walk.disturbance.dcm, phase.support, planned, previous, params,
-                                self.limits.min_spacing)
-        if np.max(np.abs(offset - previous)) < 1e-3:
+        dcm = self.walk.disturbance.dcm
+        moved = self.walk.adapted.get(k) or MovedStep(self.plan.steps[k], np.zeros(2), dcm.copy())
+        offset = landing_offset(dcm, phase.support, moved.planned, moved.offset, params, self.limits.min_spacing)
+        if np.max(np.abs(offset - moved.offset)) < 1e-3:
             return
-        if k not in self.walk.adapted:
-            self.walk.first_dcm[k] = self.walk.disturbance.dcm.copy()
-        self.walk.adapted[k] = (planned, offset)
-        moved = replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1]))
-        self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
+        self.walk.adapted[k] = replace(moved, offset=offset)
+        planned = moved.planned
+        self._move_step(k, replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1])))
+
+    def _move_step(self, k, step):
+        """Step ``k`` of the walk under way lands at ``step`` (a Footstep) instead: the plan is
+        re-made from it (the later steps as they were) and the MPC's references sampled again."""
+        self.plan = self.plan.replanned(k, [step] + list(self.plan.steps[k + 1:]))
         self._sample_plan(self.walk.cycle)
 
     def _report_adaptation(self, k):
         """Once the landing of step ``k`` is settled: how far a push moved it, on /robotis/status."""
-        if k not in (self.walk.adapted or {}) or k in self.walk.reported:
+        if k not in self.walk.adapted or k in self.walk.reported:
             return
         self.walk.reported.add(k)
-        dcm, offset = self.walk.first_dcm[k], self.walk.adapted[k][1]
+        dcm, offset = self.walk.adapted[k].dcm, self.walk.adapted[k].offset
         self.publish_status(STATUS_INFO, 'walking: a push (DCM %.1f, %.1f cm off the plan): step %d moved %.1f, %.1f cm'
                             % (100 * dcm[0], 100 * dcm[1], k, 100 * offset[0], 100 * offset[1]))
 
@@ -618,16 +623,16 @@ class WalkingModule(MotionModule):
         """The root foot (a Footstep) and the other sole's world pose and velocity."""
         if phase.kind == 'ss':
             self.walk.touchdown = None
-            held = (self.walk.early_touchdown or {}).get(phase.step_index)
+            held = self.walk.early_touchdown.get(phase.step_index)
             if held is not None:
                 return phase.support, held, np.zeros(4)
             pos, vel = swing_pose(phase.swing_from, phase.swing_to, self.p.swing_height,
                                   self.walk.t - phase.start, phase.duration, self.p.swing_lead)
             target = pose_matrix(pos[:3], pos[3])
             params = self.p.step_adaptation
-            moved = (self.walk.adapted or {}).get(phase.step_index)
+            moved = self.walk.adapted.get(phase.step_index)
             # only in a step a push has moved
-            pushed = moved is not None and float(np.max(np.abs(moved[1]))) >= params.early_touchdown_moved
+            pushed = moved is not None and float(np.max(np.abs(moved.offset))) >= params.early_touchdown_moved
             down = pushed and self._sensors and 'imu_qw' in self._sensors and \
                 self.walk.t - phase.start >= params.early_touchdown_from * phase.duration and \
                 self._swing_on_ground(q, phase, pos[2])
@@ -662,8 +667,8 @@ class WalkingModule(MotionModule):
         ``planned_height`` (m) by ``early_touchdown_below_plan`` (a swing that lags its plan is
         above it on the way down)."""
         frames = self.kin.frames(q)
-        imu = matrix_from_quaternion(_imu_quaternion(self._sensors))
-        up = (imu @ frames[self.kin.link_index[self.robot.config['imu_link']], :3, :3].T).T[:, 2]   # torso axes
+        world_from_body = matrix_from_quaternion(_imu_quaternion(self._sensors)) @ self._imu_in_body(q).T
+        up = world_from_body[2, :]                 # the vertical in torso axes
         swing = 'right' if phase.support.side == 'left' else 'left'
         rise = up @ (frames[self.kin.sole_index[swing], :3, 3] - frames[self.kin.sole_index[phase.support.side], :3, 3])
         params = self.p.step_adaptation
@@ -676,13 +681,9 @@ class WalkingModule(MotionModule):
         k = phase.step_index
         task = self.kin.support_task(self._commanded_q(q), phase.support.side)
         held = self.walk.feet[phase.support.side] @ task.swing_pose
-        if self.walk.early_touchdown is None:
-            self.walk.early_touchdown = {}
         self.walk.early_touchdown[k] = held
-        step = self.plan.steps[k]
-        moved = replace(step, x=float(held[0, 3]), y=float(held[1, 3]), yaw=float(yaw_of(held)))
-        self.plan = self.plan.replanned(k, [moved] + list(self.plan.steps[k + 1:]))
-        self._sample_plan(self.walk.cycle)
+        self._move_step(k, replace(self.plan.steps[k], x=float(held[0, 3]), y=float(held[1, 3]),
+                                   yaw=float(yaw_of(held))))
         self.publish_status(STATUS_INFO, 'walking: step %d touched down early (at %.0f %% of its swing): held there'
                             % (k, 100.0 * (self.walk.t - phase.start) / phase.duration))
 
