@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from op3_manager.hardware.control_table import ControlTableError, ItemBlock
+from op3_manager.hardware.control_table import ControlTableError
 
 
 @dataclass
@@ -40,8 +40,10 @@ class DynamixelBus:
         self.names = list(servos.model.joint_names)
         self.cfg = bus_cfg
         self.read_items = list(bus_cfg['read_items'])
-        layout = next(iter(self.tables.values())).layout
-        self._read_block = ItemBlock(layout, self.read_items)  # unknown items fail here, at start-up
+        self._read_columns = [servos.table_bank.column(item) for item in self.read_items]  # unknown items fail here
+        self._errors = servos.table_bank.column('hardware_error_status')
+        self._return_delays = servos.table_bank.column('return_delay_time')
+        self._bus_time = (None, 0.0)   # (the last cycle's packet shapes and return delays, its bus time)
         faults = bus_cfg.get('faults', {}) or {}
         self.loss_probability = float(faults.get('read_loss_probability', 0.0))
         self.silent = set(faults.get('silent_joints', []) or [])
@@ -59,9 +61,12 @@ class DynamixelBus:
     # ----------------------------------------------------------------- manager side
     def bulk_read(self):
         """The answer to the bulk read requested last cycle."""
-        errors = {n: self.tables[n].get('hardware_error_status') for n in self.names
-                  if n not in self._lost_now and self.tables[n].get('hardware_error_status')}
-        return BulkRead(values={n: dict(v) for n, v in self._last.items()}, lost=list(self._lost_now), errors=errors)
+        errors = {}
+        if self._errors.any():
+            errors = {self.names[i]: int(self._errors[i]) for i in self._errors.nonzero()[0]
+                      if self.names[i] not in self._lost_now}
+        # each answer's dict is made new by the sample that received it: the reads share none
+        return BulkRead(values=dict(self._last), lost=list(self._lost_now), errors=errors)
 
     def sync_write(self, item, values):
         """Queue one item for several joints (raw units), sent as one sync-write packet."""
@@ -97,28 +102,33 @@ class DynamixelBus:
 
     def _deliver(self, packets):
         for kind, item, per_joint in packets:
-            for joint, value in per_joint.items():
-                if joint in self.silent:
-                    continue
-                try:
-                    if kind == 'bytes':
-                        self.tables[joint].write_bytes(item, value)
-                    else:
-                        self.tables[joint].write(item, value)
-                except ControlTableError as exc:
-                    self.stats.refused_writes += 1
-                    self.write_errors.append((joint, item, str(exc)))
+            if self.silent:
+                per_joint = {joint: value for joint, value in per_joint.items() if joint not in self.silent}
+            if kind == 'bytes':
+                refused = []
+                for joint, data in per_joint.items():
+                    try:
+                        self.tables[joint].write_bytes(item, data)
+                    except ControlTableError as exc:
+                        refused.append((joint, str(exc)))
+            else:
+                refused = self.servos.sync_write(item, per_joint)
+            for joint, reason in refused:
+                self.stats.refused_writes += 1
+                self.write_errors.append((joint, item, reason))
 
     def _sample(self):
         self._lost_now = []
-        for name in self.names:
+        answers = zip(*[column.tolist() for column in self._read_columns])
+        items = self.read_items
+        for name, answer in zip(self.names, answers):
             lost = name in self.silent or (self.loss_probability > 0.0 and self.rng.random() < self.loss_probability)
             if lost:
                 self._lost_now.append(name)
                 self.stats.lost_packets += 1
                 self.stats.losses_by_joint[name] = self.stats.losses_by_joint.get(name, 0) + 1
                 continue
-            self._last[name] = dict(zip(self.read_items, self._read_block.get(self.tables[name])))
+            self._last[name] = dict(zip(items, answer))
 
     # ----------------------------------------------------------------- bus-time model
     def _packet_time(self, n_bytes):
@@ -127,18 +137,27 @@ class DynamixelBus:
     def cycle_bus_time(self, packets=None):
         """Seconds of bus traffic in one cycle: the writes sent, the bulk-read request, the
         status packets of every servo that answers (after its return delay) and the OpenCR's."""
-        layout = next(iter(self.tables.values())).layout
-        overhead, status_overhead = self.cfg['packet_overhead'], self.cfg['status_overhead']
         if packets is None:
             packets = [('sync', 'goal_position', {n: 0 for n in self.names})]
+        shape = (tuple((kind, item, len(per_joint), len(next(iter(per_joint.values()))) if kind == 'bytes' else 0)
+                       for kind, item, per_joint in packets), self._return_delays.tobytes())
+        if shape != self._bus_time[0]:
+            self._bus_time = (shape, self._bus_time_of(shape[0]))
+        return self._bus_time[1]
+
+    def _bus_time_of(self, packets):
+        """cycle_bus_time of packets as (kind, item, joints, bytes of a raw write)."""
+        layout = next(iter(self.tables.values())).layout
+        overhead, status_overhead = self.cfg['packet_overhead'], self.cfg['status_overhead']
         total = 0
-        for kind, item, per_joint in packets:
-            size = len(next(iter(per_joint.values()))) if kind == 'bytes' else layout.item(item).size
-            total += overhead + 4 + len(per_joint) * (1 + size)
+        for kind, item, joints, raw_size in packets:
+            size = raw_size if kind == 'bytes' else layout.item(item).size
+            total += overhead + 4 + joints * (1 + size)
         read_bytes = sum(layout.item(i).size for i in self.read_items)
         devices = len(self.names) + 1  # the servos and the OpenCR
         total += overhead + 5 * devices
         answering = [n for n in self.names if n not in self.silent]
         total += len(answering) * (status_overhead + read_bytes) + self.cfg['opencr_status_bytes']
-        delay = sum(self.tables[n].get('return_delay_time') for n in answering) * self.cfg['return_delay_unit']
+        delays = self._return_delays.tolist()
+        delay = sum(delays[i] for i, n in enumerate(self.names) if n not in self.silent) * self.cfg['return_delay_unit']
         return self._packet_time(total) + delay

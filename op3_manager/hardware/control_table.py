@@ -37,43 +37,36 @@ class Item:
         return fmt if self.signed else fmt.upper()
 
 
-class ItemBlock:
-    """Several items of one layout read, or set, with one struct call: the firmware's and the
-    bus's per-cycle paths (20 servos x 4 items every 8 ms). ``get`` returns the values in the
-    order of ``names``; ``set_all`` (the firmware's update of every servo, ranges enforced as
-    by ``ControlTable.set``) needs items that are contiguous in memory."""
+class TableBank:
+    """The control tables of several servos of one layout in one memory: row i of ``memory``
+    ((servos, layout size) bytes) is servo i's table, and ``column(name)`` is an item over every
+    servo as a typed array that reads and writes that memory. This is the firmware's and the
+    bus's per-cycle path (20 servos x 4 items every 8 ms, one numpy operation an item); the
+    tables, ``tables[name]``, are the same bytes seen one servo at a time."""
 
-    def __init__(self, layout, names):
-        self.names = tuple(names)
-        items = [layout.item(n) for n in self.names]
-        ordered = sorted(items, key=lambda item: item.address)
-        self.start = ordered[0].address
-        fmt, address = '<', self.start
-        for item in ordered:
-            if item.address < address:
-                raise ControlTableError('items %s overlap' % (self.names,))
-            fmt += 'x' * (item.address - address) + item.format_char
-            address = item.address + item.size
-        self.codec = struct.Struct(fmt)
-        self.contiguous = 'x' not in fmt
-        by_address = [self.names.index(item.name) for item in ordered]
-        self._to_names = [by_address.index(i) for i in range(len(self.names))]   # struct order -> names order
-        self._from_names = by_address                                               # names order -> struct order
-        self.bounds = [(item.minimum, item.maximum) for item in items]
+    def __init__(self, layout, names, overrides):
+        self.layout = layout
+        self.names = list(names)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        self.memory = np.zeros((len(self.names), layout.size), dtype=np.uint8)
+        self.tables = {name: ControlTable(layout, overrides.get(name), memory=self.memory[i])
+                       for i, name in enumerate(self.names)}
+        self._columns = {}
 
-    def get(self, table):
-        raw = self.codec.unpack_from(table.memory, self.start)
-        return tuple(raw[i] for i in self._to_names)
+    def column(self, name):
+        """The item ``name`` of every servo, (servos,) integers in raw units; a view of the memory."""
+        view = self._columns.get(name)
+        if view is None:
+            item = self.layout.item(name)
+            view = self.memory[:, item.address:item.address + item.size].view(item.codec.format)[:, 0]
+            self._columns[name] = view
+        return view
 
-    def set_all(self, tables, columns):
-        """Set the items of every table: ``columns`` has one integer array per name (one value
-        per table), each clipped to its item's range."""
-        if not self.contiguous:
-            raise ControlTableError('items %s are not contiguous: set them one by one' % (self.names,))
-        clipped = [np.clip(np.asarray(columns[i], dtype=np.int64), *self.bounds[i]).tolist() for i in self._from_names]
-        pack, start = self.codec.pack_into, self.start
-        for table, values in zip(tables, zip(*clipped)):
-            pack(table.memory, start, *values)
+    def set_column(self, name, values):
+        """The firmware's update of an item on every servo (read-only items included), each value
+        clipped to the item's range as ``ControlTable.set`` does."""
+        item = self.layout.item(name)
+        self.column(name)[:] = np.clip(np.asarray(values, dtype=np.int64), item.minimum, item.maximum)
 
 
 class ControlTableLayout:
@@ -104,9 +97,9 @@ class ControlTable:
     """One servo's memory. ``write`` is the bus's view (access rules enforced); ``set`` is the
     firmware's own update of read-only items."""
 
-    def __init__(self, layout, overrides=None):
+    def __init__(self, layout, overrides=None, memory=None):
         self.layout = layout
-        self.memory = bytearray(layout.size)
+        self.memory = bytearray(layout.size) if memory is None else memory  # a TableBank's row, or its own
         for item in layout.items.values():
             self._store(item, item.default)
         for name, value in (overrides or {}).items():
@@ -131,16 +124,23 @@ class ControlTable:
     def write(self, name, value):
         """A bus write of one item; raises ControlTableError when the servo would refuse it."""
         item = self.layout.item(name)
-        if not item.writable:
-            raise ControlTableError('%s is read-only' % name)
         value = int(value)
-        if not item.minimum <= value <= item.maximum:
-            raise ControlTableError('%s = %d is outside [%d, %d]' % (name, value, item.minimum, item.maximum))
-        if item.memory == 'EEPROM' and self.get('torque_enable'):
-            raise ControlTableError('%s is in EEPROM: refused while torque is enabled' % name)
+        refusal = self.refusal(item, value)
+        if refusal:
+            raise ControlTableError(refusal)
         self._store(item, value)
         for listener in self.listeners:
             listener(item)
+
+    def refusal(self, item, value):
+        """Why the servo would refuse a bus write of the integer ``value`` to ``item``, or None."""
+        if not item.writable:
+            return '%s is read-only' % item.name
+        if not item.minimum <= value <= item.maximum:
+            return '%s = %d is outside [%d, %d]' % (item.name, value, item.minimum, item.maximum)
+        if item.memory == 'EEPROM' and self.get('torque_enable'):
+            return '%s is in EEPROM: refused while torque is enabled' % item.name
+        return None
 
     def write_bytes(self, start_name_or_address, data):
         """A raw write of bytes starting at an item (by name or address), as WriteControlTable

@@ -1,7 +1,10 @@
 """What the simulator knows and the robot does not: one cycle's ground truth, world frame.
 
 The judge (evaluation/) and the node's ground-truth topics read it; the controller never does.
-Units: m, s, N, rad.
+The world takes a ``TruthSample`` (PyBullet's figures as plain floats and tuples: what the
+hardware process sends, cheap to pickle) and ``TruthModel`` turns it into a ``GroundTruth``
+wherever it is read; in the hardware process's set-up that is the manager's side, off the
+simulation's critical path. Units: m, s, N, rad.
 """
 from dataclasses import dataclass
 from typing import Dict, Optional, Tuple
@@ -30,3 +33,93 @@ class GroundTruth:
     non_sole_contacts: list              # names of links other than the feet touching the ground
     normal_force: float                  # N, the last substep's total
     com: np.ndarray                      # (3,) the whole-body CoM, world
+
+
+@dataclass(frozen=True)
+class TruthSample:
+    """A cycle's ground truth as PyBullet gives it (world frame). A frame is (position (3,),
+    rotation matrix (9,) row by row); a contact is (link name, row) with the row (15,): normal
+    force, the normal on the plane toward the robot (3,), the two friction forces each followed
+    by its direction (3,), and the point on the robot (3,)."""
+    time: float                       # s of simulated time
+    base: tuple                       # the base link's inertial frame (PyBullet's base pose)
+    base_twist: tuple                 # ((3,) m/s of the base's CoM, (3,) rad/s), world
+    link_coms: tuple                  # (3,) every link's CoM, the base's first, in PyBullet's link order
+    soles: dict                       # side -> the sole link's frame
+    contacts: tuple                   # the last substep's robot-ground contacts
+    cycle_pressure: Optional[tuple]   # (sum fz N, sum fz x, sum fz y N.m) over the last cycle's substeps
+    cycle_foot_force: dict            # side -> mean normal force (N) over the last cycle's substeps
+
+
+def frame_matrix(frame):
+    """The 4x4 pose of a (position, row-major rotation) frame."""
+    p, r = frame
+    return np.array((r[0], r[1], r[2], p[0], r[3], r[4], r[5], p[1], r[6], r[7], r[8], p[2],
+                     0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
+
+
+class TruthModel:
+    """The world's constants that turn a TruthSample into a GroundTruth: the links' masses (kg,
+    the base's first, as the sample's link_coms), the base link frame in its inertial frame (4x4)
+    and the feet's link names (side -> name)."""
+
+    def __init__(self, masses, base_from_inertial, foot_links):
+        self.masses = np.asarray(masses, dtype=float)
+        self.total_mass = self.masses.sum()
+        self.base_from_inertial = np.asarray(base_from_inertial, dtype=float)
+        self.foot_links = dict(foot_links)
+        self._feet = set(self.foot_links.values())
+
+    def truth(self, sample):
+        """The GroundTruth of a TruthSample."""
+        names, points, normal, forces = self.contact_arrays(sample.contacts)
+        wrenches = self.foot_wrenches(names, points, normal, forces)
+        feet = {side: FootTruth(w['force'], w['normal_force'], w['cop'], float(sample.cycle_foot_force[side]))
+                for side, w in wrenches.items()}
+        com = self.masses @ np.array(sample.link_coms) / self.total_mass
+        linear, angular = sample.base_twist
+        return GroundTruth(sample.time, frame_matrix(sample.base) @ self.base_from_inertial,
+                           (np.asarray(linear), np.asarray(angular)),
+                           {side: frame_matrix(sample.soles[side]) for side in ('left', 'right')}, feet,
+                           cycle_zmp(sample.cycle_pressure), contact_zmp(points, normal), self.non_sole(names),
+                           float(normal.sum()), com)
+
+    @staticmethod
+    def contact_arrays(contacts):
+        """Link names, points (n, 3) on the robot, normal forces (n,) and force vectors (n, 3) on
+        the robot, world frame, of a sample's contacts."""
+        if not contacts:
+            return [], np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
+        rows = np.array([row for _, row in contacts])
+        forces = rows[:, 0:1] * rows[:, 1:4] + rows[:, 4:5] * rows[:, 5:8] + rows[:, 8:9] * rows[:, 9:12]
+        return [name for name, _ in contacts], rows[:, 12:15], rows[:, 0], forces
+
+    def foot_wrenches(self, names, points, normal, forces):
+        """Per foot: total force (N, world), normal force (N), centre of pressure (world) or None."""
+        out = {}
+        for side, link in self.foot_links.items():
+            mine = [i for i, name in enumerate(names) if name == link]
+            fz = float(normal[mine].sum())
+            cop = normal[mine] @ points[mine] / fz if fz > 1e-9 else None
+            out[side] = {'force': forces[mine].sum(axis=0), 'normal_force': fz, 'cop': cop}
+        return out
+
+    def non_sole(self, names):
+        """Names of links other than the feet among ``names``, sorted, each once."""
+        return sorted({name for name in names if name not in self._feet})
+
+
+def cycle_zmp(pressure):
+    """The ZMP (world x, y) of the ground's push summed over a cycle's substeps, or None in the air."""
+    if pressure is None or pressure[0] <= 1e-9:
+        return None
+    fz, mx, my = pressure
+    return np.array([mx / fz, my / fz])
+
+
+def contact_zmp(points, normal):
+    """The ZMP (world x, y) of contact points (n, 3) and their normal forces (n,), or None."""
+    fz = normal.sum()
+    if fz <= 1e-9:
+        return None
+    return (normal @ points)[:2] / fz

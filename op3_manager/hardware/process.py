@@ -47,7 +47,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         errors, bus.write_errors = list(bus.write_errors), []
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': world.imu(),
-                'truth': world.ground_truth(),
+                'truth': world.truth_sample(),   # made a GroundTruth on the manager's side
                 'physics': world.cycle_physics_seconds}
     def simulate(period):
         """One cycle and its reply, with the seconds this process spent on them."""
@@ -57,7 +57,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         out['compute'] = time.perf_counter() - start
         return out
 
-    conn.send(('ready', reply()))
+    conn.send(('ready', dict(reply(), truth_model=world.truth_model)))
     ahead = None  # the reply of the cycle simulated before its request arrived
     while True:
         kind, payload = conn.recv()
@@ -115,16 +115,22 @@ class ProcessWorld(SimulatedWorld):
     """The manager-side world: the latest IMU and ground truth; the other calls are requests
     to the world in the hardware process (they act from the first cycle not yet simulated)."""
 
-    def __init__(self, owner):
+    def __init__(self, owner, truth_model):
         self._owner = owner
+        self._truth_model = truth_model
+        self._truth = (None, None)   # (the TruthSample, its GroundTruth) last made
 
     def imu(self):
         return self._owner.latest()['imu']
 
     def ground_truth(self):
         """The ground truth of the last finished cycle (the state at this cycle's start, the
-        instant the bulk read sampled); never waits for the cycle in flight."""
-        return self._owner.finished()['truth']
+        instant the bulk read sampled); never waits for the cycle in flight. Made here from the
+        process's TruthSample, once per cycle."""
+        sample = self._owner.finished()['truth']
+        if self._truth[0] is not sample:
+            self._truth = (sample, self._truth_model.truth(sample))
+        return self._truth[1]
 
     def reset(self, q):
         return self._owner.call('reset', (q,), {})
@@ -162,7 +168,7 @@ class HardwareProcess(HardwareInterface):
             raise RuntimeError('the hardware process did not start')
         self.bus = ProcessBus(self, tables)
         self.units = Units(device)
-        self.world = ProcessWorld(self)
+        self.world = ProcessWorld(self, self._latest.pop('truth_model'))
 
     def start_cycle(self, writes, period):
         self.latest()  # one cycle in flight at a time

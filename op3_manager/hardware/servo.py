@@ -8,12 +8,11 @@ under its own drive), limited by current_limit and the stall torque. The gearbox
 and (smoothed) Coulomb friction. It counts time spent at the torque limit and
 trips the overload error, dropping torque when the shutdown mask says so.
 Inputs are the joint's true position (rad) and speed (rad/s); the output is the joint torque
-(N.m). Control-table values are read through ``ControlTable`` listeners, so a bus write changes
-the firmware's behaviour from the next firmware period, as on the servo.
+(N.m). Control-table values are cached as arrays, refreshed by the tables' listeners (a write to one
+servo) and by ``refresh_item`` (the bus's sync write to several), so a bus write changes the
+firmware's behaviour from the next firmware period, as on the servo.
 """
 import numpy as np
-
-from op3_manager.hardware.control_table import ItemBlock
 
 PRESENT_ITEMS = ('present_position', 'present_velocity', 'present_current', 'present_pwm')
 POSITION_MODE = 3
@@ -24,9 +23,10 @@ CURRENT_MODE = 0
 class ServoBank:
     """N servos' firmware state; index i is the servo of ``names[i]``."""
 
-    def __init__(self, names, tables, device, servo_cfg):
-        self.names = list(names)
-        self.tables = [tables[n] for n in self.names]
+    def __init__(self, table_bank, device, servo_cfg):
+        self.table_bank = table_bank
+        self.names = list(table_bank.names)
+        self.tables = [table_bank.tables[n] for n in self.names]
         motor, fw = device['motor'], device['firmware']
         self.tau_stall = float(motor['stall_torque'])
         self.i_stall = float(motor['stall_current'])
@@ -51,13 +51,17 @@ class ServoBank:
         self.vel_integral = np.zeros(n)
         self.prev_error = np.zeros(n)
         self.at_limit_time = np.zeros(n)
+        self._timing_overload = False   # some timer is above zero (else the watch has nothing to add)
         self.torque = np.zeros(n)
         self.pwm = np.zeros(n)
         self.present_ticks = np.full(n, float(self.zero_tick))
         self._ticks_per_rad = 1.0 / self.rad_per_tick
         self._arrays = {}
         self._refresh_all()
-        self._present_block = ItemBlock(self.tables[0].layout, PRESENT_ITEMS)
+        items = [table_bank.layout.item(name) for name in PRESENT_ITEMS]
+        self._present_columns = [table_bank.column(name) for name in PRESENT_ITEMS]
+        self._present_bounds = (np.array([[item.minimum] for item in items]),
+                                np.array([[item.maximum] for item in items]))
         for i, table in enumerate(self.tables):
             table.listeners.append(lambda item, i=i: self._refresh(i, item.name))
 
@@ -69,7 +73,7 @@ class ServoBank:
 
     def _refresh_all(self):
         for name in self._CACHED:
-            self._arrays[name] = np.array([t.get(name) for t in self.tables], dtype=float)
+            self._arrays[name] = self.table_bank.column(name).astype(float)
         self._derive()
 
     def _derive(self):
@@ -82,6 +86,7 @@ class ServoBank:
         self._pwm_floor = -self._pwm_cap
         self._overload_pwm = self.overload_margin * self._pwm_cap
         self._goal = np.minimum(np.maximum(a['goal_position'], a['min_position_limit']), a['max_position_limit'])
+        self._goal_less_zero = self._goal - self.zero_tick
         self._tau_limit = np.minimum(a['current_limit'] * self.current_unit / self.i_stall * self.tau_stall,
                                      self.tau_stall)
         self._tau_floor = -self._tau_limit
@@ -103,8 +108,24 @@ class ServoBank:
             a[item_name][i] = self.tables[i].get(item_name)
             if item_name == 'goal_position':  # the hot path: one goal, clamped to the position limits
                 self._goal[i] = min(max(a['goal_position'][i], a['min_position_limit'][i]), a['max_position_limit'][i])
+                self._goal_less_zero[i] = self._goal[i] - self.zero_tick
             else:
                 self._derive()
+
+    def refresh_item(self, item_name, indices):
+        """After a write of ``item_name`` (not torque_enable) to the servos ``indices`` (an
+        integer array): the same refresh as each servo's listener, once for all of them."""
+        a = self._arrays
+        if item_name not in a:
+            return
+        cached = a[item_name]
+        cached[indices] = self.table_bank.column(item_name)[indices]
+        if item_name == 'goal_position':  # the hot path: the goals, clamped to the position limits
+            self._goal[indices] = np.minimum(np.maximum(cached[indices], a['min_position_limit'][indices]),
+                                             a['max_position_limit'][indices])
+            self._goal_less_zero[indices] = self._goal[indices] - self.zero_tick
+        else:
+            self._derive()
 
     def value(self, item_name):
         """The cached array of a control-table item (raw units)."""
@@ -131,9 +152,8 @@ class ServoBank:
     def firmware_step(self, position, velocity):
         """One firmware period: joint positions (rad) and speeds (rad/s) -> joint torques (N.m)."""
         a = self._arrays
-        ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
-        self.present_ticks = ticks
-        error = self._goal - ticks
+        # the tick error from the goal less the zero tick: the same integers as goal - (ticks + zero)
+        error = self._goal_less_zero - np.rint(position * self._ticks_per_rad)
         if self.backlash_ticks > 0.0:  # the gear's slop: no drive until the error exceeds it
             error = np.sign(error) * np.maximum(np.abs(error) - 0.5 * self.backlash_ticks, 0.0)
         self.integral += error
@@ -167,12 +187,16 @@ class ServoBank:
         at_limit = np.abs(pwm_cmd) >= self._overload_pwm
         if not self._all_driving:
             at_limit = self._driving * at_limit
+        if not (self._timing_overload or at_limit.any()):
+            return  # no servo at its limit, none was: every timer stays at zero
         self.at_limit_time = (self.at_limit_time + self.period) * at_limit
+        self._timing_overload = bool(self.at_limit_time.any())
         if self.at_limit_time.max() <= self.overload_time:
             return
         for i in np.nonzero(self.at_limit_time > self.overload_time)[0]:
             self.set_error(int(i), self.overload_bit)
             self.at_limit_time[i] = 0.0
+        self._timing_overload = bool(self.at_limit_time.any())
 
     def sample_present(self, position, velocity):
         """Write the present_* items as the firmware would (ticks, velocity and current units)."""
@@ -180,5 +204,7 @@ class ServoBank:
         current = self.torque / self.tau_stall * self.i_stall / self.current_unit
         vel_units = velocity / self.rad_s_per_vel_unit
         # astype truncates toward zero, as the firmware's conversion does
-        self._present_block.set_all(self.tables, [self.present_ticks.astype(np.int64), vel_units.astype(np.int64),
-                                                  current.astype(np.int64), self.pwm.astype(np.int64)])
+        raw = np.array((self.present_ticks, vel_units, current, self.pwm)).astype(np.int64)
+        np.minimum(np.maximum(raw, self._present_bounds[0], out=raw), self._present_bounds[1], out=raw)
+        for column, values in zip(self._present_columns, raw):
+            column[:] = values

@@ -7,8 +7,8 @@ present_* items, which the bus samples.
 import numpy as np
 
 from op3_manager import config as cfg
-from op3_manager.errors import ConfigError
-from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
+from op3_manager.errors import ConfigError, ControlTableError
+from op3_manager.hardware.control_table import ControlTableLayout, TableBank
 from op3_manager.hardware.servo import ServoBank
 from op3_manager.hardware.units import Units
 
@@ -19,16 +19,17 @@ def load_device(servo_cfg):
 
 
 def make_control_tables(model, device, servo_cfg):
-    """One control table per joint, initialised as the OP3's dxl_init file does."""
+    """One control table per joint in the model's joint order, in one TableBank, initialised
+    as the OP3's dxl_init file does."""
     layout = ControlTableLayout(device['control_table'])
-    tables = {}
+    overrides = {}
     for joint in model.joints:
-        overrides = dict(servo_cfg.get('init_items', {}))
-        overrides.update(servo_cfg.get('init_overrides', {}).get(joint.name, {}))
-        overrides['ID'] = joint.dxl_id
-        overrides['model_number'] = device['model_number']
-        tables[joint.name] = ControlTable(layout, overrides)
-    return tables
+        items = dict(servo_cfg.get('init_items', {}))
+        items.update(servo_cfg.get('init_overrides', {}).get(joint.name, {}))
+        items['ID'] = joint.dxl_id
+        items['model_number'] = device['model_number']
+        overrides[joint.name] = items
+    return TableBank(layout, model.joint_names, overrides)
 
 
 class SimulatedServos:
@@ -38,11 +39,12 @@ class SimulatedServos:
         self.model = model
         self.device = device or load_device(servo_cfg)
         self.units = Units(self.device)
-        self.tables = make_control_tables(model, self.device, servo_cfg)
+        self.table_bank = make_control_tables(model, self.device, servo_cfg)
+        self.tables = self.table_bank.tables
         self.backend = backend
         if tuple(backend.joint_names) != tuple(model.joint_names):
             raise ConfigError('the backend must drive the model joints in the model order')
-        self.bank = ServoBank(model.joint_names, self.tables, self.device, servo_cfg)
+        self.bank = ServoBank(self.table_bank, self.device, servo_cfg)
         if abs(self.bank.period - backend.dt) > 1e-12:
             raise ConfigError('the firmware period (%g s) must equal the physics step (%g s)'
                              % (self.bank.period, backend.dt))
@@ -77,17 +79,60 @@ class SimulatedServos:
                 self.bank._refresh(i, 'torque_enable')
         self.bank.at_limit_time[:] = 0.0
 
+    def sync_write(self, item_name, values):
+        """One item of a sync-write packet for several joints ({joint: raw value}), taken as each
+        servo's ``ControlTable.write`` takes it, with one refresh of the firmware's cache for all.
+        Returns (joint, reason) for each write refused, in the packet's order."""
+        if item_name == 'torque_enable':  # a servo's own side effects (errors keep torque off): one by one
+            return self._write_each(item_name, values)
+        try:
+            item = self.table_bank.layout.item(item_name)
+        except ControlTableError as exc:
+            return [(joint, str(exc)) for joint in values]
+        raw = [int(v) for v in values.values()]
+        index = self.table_bank.index
+        if not (item.writable and item.memory != 'EEPROM' and raw
+                and item.minimum <= min(raw) and max(raw) <= item.maximum):
+            refused, accepted, accepted_raw = [], [], []
+            for joint, value in zip(values, raw):
+                reason = self.tables[joint].refusal(item, value)
+                if reason:
+                    refused.append((joint, reason))
+                else:
+                    accepted.append(joint)
+                    accepted_raw.append(value)
+        else:
+            refused, accepted, accepted_raw = [], list(values), raw
+        if accepted:
+            indices = np.array([index[joint] for joint in accepted])
+            self.table_bank.column(item_name)[indices] = accepted_raw
+            self.bank.refresh_item(item_name, indices)
+        return refused
+
+    def _write_each(self, item_name, values):
+        refused = []
+        for joint, value in values.items():
+            try:
+                self.tables[joint].write(item_name, value)
+            except ControlTableError as exc:
+                refused.append((joint, str(exc)))
+        return refused
+
     def run_cycle(self, duration):
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""
         steps = int(round(duration / self.backend.dt))
         backend, bank = self.backend, self.bank
+        speeds, torques = [], []
         for _ in range(steps):
             q, v = backend.joint_states()
             tau = bank.firmware_step(q, v)
             backend.apply_torques(tau)
             backend.substep()
-            np.maximum(self.peak_speed, np.abs(v), out=self.peak_speed)
-            np.maximum(self.peak_torque, np.abs(bank.torque), out=self.peak_torque)
+            speeds.append(v)
+            torques.append(bank.torque)
+        if steps:  # the cycle's peaks at once: a maximum does not depend on the order
+            np.maximum(self.peak_speed, np.abs(speeds).max(axis=0), out=self.peak_speed)
+            np.maximum(self.peak_torque, np.abs(torques).max(axis=0), out=self.peak_torque)
         self.time += steps * backend.dt
         q, v = backend.joint_states()
         bank.sample_present(q, v)

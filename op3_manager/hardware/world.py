@@ -15,17 +15,20 @@ import pybullet
 
 from op3_manager import config as cfg
 from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Disturbances
-from op3_manager.hardware.ground_truth import FootTruth, GroundTruth
+from op3_manager.hardware.ground_truth import TruthModel, TruthSample, contact_zmp, cycle_zmp, frame_matrix
 from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
 
+def _frame(pos, quat):
+    """A PyBullet position and (x, y, z, w) quaternion as a (position, row-major rotation) frame."""
+    return pos, pybullet.getMatrixFromQuaternion(quat)
+
+
 def _pose(pos, quat):
-    m = np.eye(4)
-    m[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-    m[:3, 3] = pos
-    return m
+    """The 4x4 pose of a PyBullet position and (x, y, z, w) quaternion."""
+    return frame_matrix(_frame(pos, quat))
 
 
 class PyBulletWorld(JointBackend, SimulatedWorld):
@@ -75,10 +78,12 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._masses = np.array([pybullet.getDynamicsInfo(self.body, i, physicsClientId=c)[0]
                                  for i in [-1] + self._link_ids])
         self._link_names = {v: k for k, v in self.link_index.items()}
+        self.truth_model = TruthModel(self._masses, self._base_from_inertial, model.foot_links)
         # PyBullet's default joint motors off: the servos' torques are all that drives the joints
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
                                            forces=[0.0] * len(self.joint_ids), physicsClientId=c)
         self.kinematics = Kinematics(model)
+        self._up_gravity = np.array([0.0, 0.0, float(world_cfg['gravity'])])  # m/s^2, what an accelerometer at rest reads
         self.disturbances = Disturbances(DisturbanceLimits.from_config(world_cfg['disturbances']))
         self.reset_listeners = []     # called with q after a reset (the servos hold the new pose)
         self.reset(model.init_pose() if initial_q is None else initial_q)
@@ -140,6 +145,8 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._foot_pressure = {side: 0.0 for side in self.foot_links}
         self._cycle_foot_force = {side: 0.0 for side in self.foot_links}
         self._substeps = 0
+        self._contacts_at = (None, ())
+        self._joint_states_at = (None, None, None)
         self.disturbances.clear()
         self._last_imu_velocity = np.zeros(3)
         self._imu_state = (None, None)
@@ -149,12 +156,19 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
 
     # ----------------------------------------------------------------- JointBackend
     def joint_states(self):
-        states = pybullet.getJointStates(self.body, self.joint_ids, physicsClientId=self.client)
-        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        """(positions rad, velocities rad/s) now; the same arrays until the next substep or reset
+        (the cycle's last read is the next cycle's first): callers must not modify them."""
+        at, positions, velocities = self._joint_states_at
+        if at != self.time:
+            positions, velocities, _, _ = zip(*pybullet.getJointStates(self.body, self.joint_ids,
+                                                                        physicsClientId=self.client))
+            positions, velocities = np.array(positions), np.array(velocities)
+            self._joint_states_at = (self.time, positions, velocities)
+        return positions, velocities
 
     def apply_torques(self, torques):
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.TORQUE_CONTROL,
-                                           forces=list(torques), physicsClientId=self.client)
+                                           forces=torques.tolist(), physicsClientId=self.client)
 
     def substep(self):
         for wrench in self.disturbances.active(self.time):
@@ -167,15 +181,19 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
 
     def _add_pressure(self):
         """Add this substep's ground contact forces to the cycle's sums (for the cycle's ZMP)."""
-        total, feet = self._pressure, self._foot_pressure
-        for cp in pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client):
+        feet, foot_of_link = self._foot_pressure, self._foot_of_link
+        fz, mx, my = self._pressure
+        found = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
+        for cp in found:
             force, point = cp[9], cp[6]
-            total[0] += force
-            total[1] += force * point[0]
-            total[2] += force * point[1]
-            side = self._foot_of_link.get(cp[3])
+            fz += force
+            mx += force * point[0]
+            my += force * point[1]
+            side = foot_of_link.get(cp[3])
             if side is not None:
                 feet[side] += force
+        self._pressure = [fz, mx, my]
+        self._contacts_at = (self.time, found)   # the ground truth's contacts until the next substep
         self._substeps += 1
 
     def wrench_in_world(self, wrench):
@@ -210,7 +228,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         accel = (velocity - self._last_imu_velocity) / cycle_dt
         self._last_imu_velocity = velocity
         rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        self.specific_force = rot.T @ (accel + np.array([0.0, 0.0, float(self.cfg['gravity'])]))
+        self.specific_force = rot.T @ (accel + self._up_gravity)
 
     def state_digest(self):
         c = self.client
@@ -268,18 +286,19 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         names, points, normal, forces = self._ground_contacts()
         return [(name, points[i], float(normal[i]), forces[i]) for i, name in enumerate(names)]
 
+    def _contact_rows(self):
+        """The last substep's robot-ground contacts as TruthSample.contacts."""
+        at, found = self._contacts_at
+        if at != self.time:
+            found = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
+        names = self._link_names
+        return tuple((names.get(cp[3], str(cp[3])), (cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6])
+                     for cp in found)
+
     def _ground_contacts(self):
         """The contact points as arrays: link names, points (n, 3) on the robot, normal forces
         (n,) and force vectors (n, 3) on the robot, world frame."""
-        found = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
-        if not found:
-            return [], np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3))
-        names = [self._link_names.get(cp[3], str(cp[3])) for cp in found]
-        # per point: normal force, the normal (on the plane, towards the robot), the two
-        # friction forces and their directions, the point on the robot
-        rows = np.array([(cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6] for cp in found])
-        forces = rows[:, 0:1] * rows[:, 1:4] + rows[:, 4:5] * rows[:, 5:8] + rows[:, 8:9] * rows[:, 9:12]
-        return names, rows[:, 12:15], rows[:, 0], forces
+        return self.truth_model.contact_arrays(self._contact_rows())
 
     @staticmethod
     def _arrays_of(contacts):
@@ -291,64 +310,37 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
     def foot_wrenches(self, contacts=None):
         """Per foot: total force (N, world), and centre of pressure (world point) or None."""
         arrays = self._ground_contacts() if contacts is None else self._arrays_of(contacts)
-        return self._foot_wrenches(*arrays)
-
-    def _foot_wrenches(self, names, points, normal, forces):
-        out = {}
-        for side, link in self.model.foot_links.items():
-            mask = np.array([name == link for name in names], dtype=bool)
-            fz = float(normal[mask].sum())
-            cop = normal[mask] @ points[mask] / fz if fz > 1e-9 else None
-            out[side] = {'force': forces[mask].sum(axis=0), 'normal_force': fz, 'cop': cop}
-        return out
+        return self.truth_model.foot_wrenches(*arrays)
 
     def cycle_zmp(self):
         """The ZMP (world x, y) of the ground's push averaged over the last cycle's substeps, or
         None if the robot was in the air. This is the physical ZMP of the cycle: the contact
         solve of any single substep scatters it by centimetres (see docs)."""
-        if self._cycle_pressure is None or self._cycle_pressure[0] <= 1e-9:
-            return None
-        fz, mx, my = self._cycle_pressure
-        return np.array([mx / fz, my / fz])
+        return cycle_zmp(self._cycle_pressure)
 
     def zmp(self, contacts=None):
         """The ZMP (world x, y) from the ground contact forces, or None in flight."""
         _, points, normal, _ = self._ground_contacts() if contacts is None else self._arrays_of(contacts)
-        return self._zmp(points, normal)
-
-    @staticmethod
-    def _zmp(points, normal):
-        fz = normal.sum()
-        if fz <= 1e-9:
-            return None
-        return (normal @ points)[:2] / fz
+        return contact_zmp(points, normal)
 
     def non_sole_ground_contacts(self, contacts=None):
         """Names of links other than the feet that touch the ground."""
-        return self._non_sole(self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts])
+        return self.truth_model.non_sole(self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts])
 
-    def _non_sole(self, names):
-        feet = set(self.model.foot_links.values())
-        return sorted({name for name in names if name not in feet})
-
-    def ground_truth(self):
-        """One cycle's GroundTruth (ground_truth.py; world frame, SI units). The links' poses come
-        from one forward-kinematics query of all links."""
-        names, points, normal, forces = self._ground_contacts()
+    def truth_sample(self):
+        """This cycle's TruthSample (ground_truth.py): one query of the base, one of every link,
+        the last substep's contacts."""
         client = self.client
         pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
         states = pybullet.getLinkStates(self.body, self._link_ids, computeForwardKinematics=1, physicsClientId=client)
-        soles = {}
-        for side, link in self.model.sole_links.items():
-            state = states[self.link_index[link]]
-            soles[side] = _pose(state[4], state[5])
-        com = self._masses @ np.array([pos] + [s[0] for s in states]) / self._masses.sum()
-        wrenches = self._foot_wrenches(names, points, normal, forces)
-        feet = {side: FootTruth(w['force'], w['normal_force'], w['cop'], float(self._cycle_foot_force[side]))
-                for side, w in wrenches.items()}
-        return GroundTruth(self.time, _pose(pos, orn) @ self._base_from_inertial, self.torso_twist(),
-                           {side: soles[side] for side in ('left', 'right')}, feet, self.cycle_zmp(),
-                           self._zmp(points, normal), self._non_sole(names), float(normal.sum()), com)
+        soles = {side: _frame(states[index][4], states[index][5]) for side, index in self.sole_links.items()}
+        return TruthSample(self.time, _frame(pos, orn), pybullet.getBaseVelocity(self.body, physicsClientId=client),
+                           (pos,) + tuple(s[0] for s in states), soles, self._contact_rows(),
+                           self._cycle_pressure, dict(self._cycle_foot_force))
+
+    def ground_truth(self):
+        """One cycle's GroundTruth (ground_truth.py; world frame, SI units)."""
+        return self.truth_model.truth(self.truth_sample())
 
     def apply_body_wrench(self, link, reference_frame, point, force, torque, delay, duration):
         """Queue a wrench on ``link`` (see disturbances.py) from ``delay`` s after this world's

@@ -32,7 +32,7 @@ from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
-from op3_manager.ros.publishers import per_cycle_publisher
+from op3_manager.ros.publishers import per_cycle_publisher, set_own_time, stop_reading_own_clock
 from op3_manager.ros.simulation import SimulationInterface
 from op3_manager.ros.truth_publisher import TruthPublisher
 from op3_manager.ros.walking_interface import WalkingInterface
@@ -105,6 +105,8 @@ class ManagerNode:
             'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
         }
         self.clock_pub = self._publisher(topics['clock'], Clock) if self.lockstep else None
+        if self.lockstep:
+            stop_reading_own_clock()
 
     # ----------------------------------------------------------------- interface
     def _publisher(self, topic, msg_type):
@@ -189,6 +191,7 @@ class ManagerNode:
         stamp = self.stamp()
         if self.clock_pub is not None:
             self.clock_pub.publish(Clock(clock=stamp))
+            set_own_time(stamp)
         c = self.controller
         names = c.joint_names
         present = [c.dxls[n].present_position for n in names]

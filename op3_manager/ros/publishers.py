@@ -13,3 +13,21 @@ def per_cycle_publisher(topic, msg_type, synchronous):
     if synchronous:
         publisher.impl.set_queue_size(None)
     return publisher
+
+
+def stop_reading_own_clock():
+    """The lockstep node is the source of /clock: rospy's own subscription to it (made at
+    init_node when /use_sim_time is set) would receive every cycle's message back in a thread of
+    its own that takes the GIL from the loop in the middle of its publishing. The node drops it
+    and sets its ROS time itself (``set_own_time``), at the instant it publishes the clock."""
+    from rospy.impl import simtime
+    subscriber = getattr(simtime, '_clock_sub', None)  # set by rospy only when /use_sim_time is true
+    if subscriber is not None:
+        subscriber.unregister()
+        simtime._clock_sub = None
+
+
+def set_own_time(stamp):
+    """rospy.Time.now() of this node is ``stamp`` from now (what its /clock subscription did)."""
+    from rospy.rostime import _set_rostime
+    _set_rostime(stamp)

@@ -4,7 +4,7 @@ import re
 import numpy as np
 import pytest
 
-from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout, ItemBlock
+from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout, TableBank
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.hardware.simulated_servos import load_device
 from op3_manager.hardware.units import Units
@@ -69,22 +69,50 @@ def test_control_table_by_name_and_address(device):
     assert table.get('goal_position') == -5
 
 
-def test_item_blocks_read_and_set_as_the_items_do(device):
+def test_table_bank_columns_are_the_tables_items(device):
     layout = ControlTableLayout(device['control_table'])
-    tables = [ControlTable(layout, {'ID': i}) for i in (1, 2)]
-    tables[1].write('position_p_gain', 1234)
-    reads = ItemBlock(layout, ['present_position', 'position_p_gain', 'position_d_gain'])  # with gaps
-    assert not reads.contiguous
-    assert reads.get(tables[1]) == (tables[1].get('present_position'), 1234, tables[1].get('position_d_gain'))
-    present = ItemBlock(layout, ['present_position', 'present_velocity', 'present_current', 'present_pwm'])
-    assert present.contiguous
-    present.set_all(tables, [[3000, -7], [5, 2000], [-40, 0], [100, -900]])   # 2000 and -900 beyond range
+    bank = TableBank(layout, ['a', 'b'], {'a': {'ID': 1}, 'b': {'ID': 2, 'position_p_gain': 1234}})
+    assert list(bank.column('ID')) == [1, 2] and bank.tables['b'].get('position_p_gain') == 1234
+    bank.tables['a'].write('goal_position', -5)          # a table's write is the column's value
+    assert bank.column('goal_position')[0] == -5
+    bank.column('position_d_gain')[1] = 77               # and a column's write the table's
+    assert bank.tables['b'].get('position_d_gain') == 77
+    # the firmware's update of every servo: clipped to each item's range, as ControlTable.set does
+    for name, values in zip(('present_position', 'present_velocity', 'present_current', 'present_pwm'),
+                            ([3000, -7], [5, 2000], [-40, 0], [100, -900])):
+        bank.set_column(name, values)
     expected = [(3000, 5, -40, 100), (-7, 1023, 0, -885)]
-    for table, values in zip(tables, expected):
-        assert present.get(table) == values
-        assert tuple(table.get(n) for n in present.names) == values
-    with pytest.raises(ControlTableError, match='contiguous'):
-        reads.set_all(tables, [[0, 0], [0, 0], [0, 0]])
+    for name, values in zip(('a', 'b'), expected):
+        table = bank.tables[name]
+        assert tuple(table.get(n) for n in ('present_position', 'present_velocity', 'present_current',
+                                            'present_pwm')) == values
+    with pytest.raises(ControlTableError, match='unknown'):
+        bank.column('turbo')
+
+
+def test_sync_write_is_each_servos_write(model):
+    """A sync write to several servos takes and refuses exactly what each table's write does."""
+    hw = rig(model)
+    one_by_one = rig(model)
+    packets = [('goal_position', {'r_knee': 2100, 'l_knee': 10 ** 6, 'head_pan': -3}),
+               ('position_p_gain', {'r_knee': 900, 'l_knee': 17000}),
+               ('return_delay_time', {'r_el': 3}),                     # EEPROM, torque on: refused
+               ('present_position', {'r_el': 3}),                      # read-only: refused
+               ('torque_enable', {'head_tilt': 0, 'head_pan': 1})]
+    refused = []
+    for item, values in packets:
+        refused += [(joint, item, reason) for joint, reason in hw.servos.sync_write(item, values)]
+        for joint, value in values.items():
+            try:
+                one_by_one.servos.tables[joint].write(item, value)
+            except ControlTableError as exc:
+                refused.remove((joint, item, str(exc)))
+    assert refused == []
+    assert bytes(hw.servos.table_bank.memory) == bytes(one_by_one.servos.table_bank.memory)
+    for name in ('goal_position', 'position_p_gain', 'torque_enable'):
+        assert np.array_equal(hw.servos.bank.value(name), one_by_one.servos.bank.value(name))
+    q = np.zeros(len(model.joint_names))
+    assert np.array_equal(hw.servos.bank.firmware_step(q, q), one_by_one.servos.bank.firmware_step(q, q))
 
 
 def test_eeprom_write_refused_with_torque_on(device, model):
