@@ -45,6 +45,8 @@ ros:
   world_frame_id: world
   odom_frame_id: odom
   ground_truth_every: 2      # cycles between odometry, ground-truth, walking-reference and tf messages (62.5 Hz)
+  clock_every: 2             # lockstep: cycles between /clock messages (62.5 Hz of simulated time; each message
+                             # wakes every node that uses simulated time; the stamps still advance a cycle at a time)
   markers_every: 5           # ground-truth publications between MarkerArray messages (12.5 Hz)
   simulation:                # only the simulated robot has these (pushes: hardware.world.disturbances)
     apply_body_wrench: /op3/sim/apply_body_wrench   # op3_manager/ApplyBodyWrench (Gazebo's fields)
@@ -98,6 +100,7 @@ ros:
     set_present_ctrl_modules: /robotis/set_present_ctrl_modules
     load_offset: /robotis/load_offset
     clock: /clock
+    tf: /tf                                          # the odometry's transforms (odom -> body_link, world -> odom)
     truth_torso_pose: /op3/ground_truth/torso_pose   # the ground truth (world frame)
     truth_zmp: /op3/ground_truth/zmp
     truth_com: /op3/ground_truth/com

@@ -187,16 +187,16 @@ class ServoBank:
         at_limit = np.abs(pwm_cmd) >= self._overload_pwm
         if not self._all_driving:
             at_limit = self._driving * at_limit
-        if not (self._timing_overload or at_limit.any()):
+        if not (self._timing_overload or np.count_nonzero(at_limit)):
             return  # no servo at its limit, none was: every timer stays at zero
         self.at_limit_time = (self.at_limit_time + self.period) * at_limit
-        self._timing_overload = bool(self.at_limit_time.any())
+        self._timing_overload = bool(np.count_nonzero(self.at_limit_time))
         if self.at_limit_time.max() <= self.overload_time:
             return
         for i in np.nonzero(self.at_limit_time > self.overload_time)[0]:
             self.set_error(int(i), self.overload_bit)
             self.at_limit_time[i] = 0.0
-        self._timing_overload = bool(self.at_limit_time.any())
+        self._timing_overload = bool(np.count_nonzero(self.at_limit_time))
 
     def sample_present(self, position, velocity):
         """Write the present_* items as the firmware would (ticks, velocity and current units)."""

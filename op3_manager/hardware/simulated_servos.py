@@ -45,6 +45,7 @@ class SimulatedServos:
         if tuple(backend.joint_names) != tuple(model.joint_names):
             raise ConfigError('the backend must drive the model joints in the model order')
         self.bank = ServoBank(self.table_bank, self.device, servo_cfg)
+        self._indices = {}   # joint names of a sync write -> their servos' indices
         if abs(self.bank.period - backend.dt) > 1e-12:
             raise ConfigError('the firmware period (%g s) must equal the physics step (%g s)'
                              % (self.bank.period, backend.dt))
@@ -90,7 +91,6 @@ class SimulatedServos:
         except ControlTableError as exc:
             return [(joint, str(exc)) for joint in values]
         raw = [int(v) for v in values.values()]
-        index = self.table_bank.index
         if not (item.writable and item.memory != 'EEPROM' and raw
                 and item.minimum <= min(raw) and max(raw) <= item.maximum):
             refused, accepted, accepted_raw = [], [], []
@@ -104,10 +104,22 @@ class SimulatedServos:
         else:
             refused, accepted, accepted_raw = [], list(values), raw
         if accepted:
-            indices = np.array([index[joint] for joint in accepted])
+            indices = self._indices_of(accepted)
             self.table_bank.column(item_name)[indices] = accepted_raw
             self.bank.refresh_item(item_name, indices)
         return refused
+
+    def _indices_of(self, joints):
+        """The servos' indices of ``joints`` (an integer array; the controller writes the same
+        joints every cycle, so the arrays are kept by the joints' names)."""
+        key = tuple(joints)
+        indices = self._indices.get(key)
+        if indices is None:
+            index = self.table_bank.index
+            indices = np.array([index[joint] for joint in joints])
+            if len(self._indices) < 64:
+                self._indices[key] = indices
+        return indices
 
     def _write_each(self, item_name, values):
         refused = []

@@ -83,7 +83,8 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.VELOCITY_CONTROL,
                                            forces=[0.0] * len(self.joint_ids), physicsClientId=c)
         self.kinematics = Kinematics(model)
-        self._up_gravity = np.array([0.0, 0.0, float(world_cfg['gravity'])])  # m/s^2, what an accelerometer at rest reads
+        # m/s^2 up: what an accelerometer at rest reads
+        self._up_gravity = np.array([0.0, 0.0, float(world_cfg['gravity'])])
         self.disturbances = Disturbances(DisturbanceLimits.from_config(world_cfg['disturbances']))
         self.reset_listeners = []     # called with q after a reset (the servos hold the new pose)
         self.reset(model.init_pose() if initial_q is None else initial_q)
@@ -171,8 +172,9 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
                                            forces=torques.tolist(), physicsClientId=self.client)
 
     def substep(self):
-        for wrench in self.disturbances.active(self.time):
-            self._apply(wrench)
+        if self.disturbances.pending:
+            for wrench in self.disturbances.active(self.time):
+                self._apply(wrench)
         start = time.perf_counter()
         pybullet.stepSimulation(physicsClientId=self.client)
         self._physics_seconds += time.perf_counter() - start

@@ -88,11 +88,7 @@ class LegOdometry:
             self.anchor(q)
         sole = self.feet[side]
         frames = self.kin.frames(q)
-        task = self.kin.support_task(q, side, frames)
-        pose = np.eye(4)
-        pose[:3, :3] = task.torso_rotation
-        pose[:3, 3] = task.torso_position
-        pose = sole @ pose
+        pose = sole @ self.kin.sole_from_base(q, side, frames)
         rotation = self.imu_torso_rotation(q, imu_quaternion, pose, frames)
         if rotation is not None:
             pose[:3, :3] = rotation

@@ -233,6 +233,16 @@ class Kinematics:
             self._keep(self._tasks_kept, key, task)
         return task
 
+    def sole_from_base(self, q, support, frames=None):
+        """The base link's 4x4 pose in the ``support`` sole's frame: the torso over that sole
+        (support_task's torso_rotation and torso_position, without the Jacobian)."""
+        support_pose = (self.frames(q) if frames is None else frames)[self.sole_index[support]]
+        rot_sb = support_pose[:3, :3].T
+        pose = self._eye4.copy()   # inverse_transform(support_pose), its transpose reused
+        pose[:3, :3] = rot_sb
+        pose[:3, 3] = -rot_sb @ support_pose[:3, 3]
+        return pose
+
     def _compute_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'
         weighted = self._mass_column * self.link_coms(frames)
@@ -261,11 +271,8 @@ class Kinematics:
         jac_base[3] = signed_axes.T
 
         support_pose = frames[self.sole_index[support]]
-        rot_sb = support_pose[:3, :3].T
-        jacobian = (rot_sb @ jac_base).reshape(12, 12)
-        sole_from_base = self._eye4.copy()   # inverse_transform(support_pose), its transpose reused
-        sole_from_base[:3, :3] = rot_sb
-        sole_from_base[:3, 3] = -rot_sb @ support_pose[:3, 3]
+        sole_from_base = self.sole_from_base(q, support, frames)
+        jacobian = (sole_from_base[:3, :3] @ jac_base).reshape(12, 12)
         torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
         com = torso_rotation @ (total_moment / self.total_mass) + torso_position
         return SupportTask(support=support, com=com, torso_rotation=torso_rotation, torso_position=torso_position,

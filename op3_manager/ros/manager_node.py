@@ -16,11 +16,11 @@ import time
 import numpy as np
 
 import rospy
-import tf2_ros
 from geometry_msgs.msg import Quaternion, TransformStamped
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, String
 from sensor_msgs.msg import JointState
+from tf2_msgs.msg import TFMessage
 
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
@@ -66,8 +66,8 @@ class ManagerNode:
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
         self.truth = TruthPublisher(self, load_section('evaluation.yaml', 'evaluation', '~evaluation'))
-        self.tf = tf2_ros.TransformBroadcaster()
         self.truth_every = int(self.ros_cfg['ground_truth_every'])
+        self.clock_every = int(self.ros_cfg['clock_every'])
         self.navigation = NavigationInterface(self, self.ros_cfg['navigation'])
         self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
         names = (self.ros_cfg['navigation']['navigator'], self.ros_cfg['navigation']['walker'])
@@ -103,6 +103,9 @@ class ManagerNode:
             'status': rospy.Publisher(topics['status'], StatusMsg, queue_size=100),
             'imu': self._publisher(topics['imu'], conv.Imu),
             'diagnostics': self._publisher(topics['diagnostics'], conv.DiagnosticArray),
+            # tf2_ros' TransformBroadcaster is a queued publisher (a sender thread the loop yields
+            # the GIL to): the odometry's transforms are sent as the other per-cycle topics are
+            'tf': self._publisher(topics['tf'], TFMessage),
         }
         self.clock_pub = self._publisher(topics['clock'], Clock) if self.lockstep else None
         if self.lockstep:
@@ -190,8 +193,9 @@ class ManagerNode:
     def publish(self, manager):
         stamp = self.stamp()
         if self.clock_pub is not None:
-            self.clock_pub.publish(Clock(clock=stamp))
             set_own_time(stamp)
+            if manager.cycle_index % self.clock_every == 0:
+                self.clock_pub.publish(Clock(clock=stamp))
         c = self.controller
         names = c.joint_names
         present = [c.dxls[n].present_position for n in names]
@@ -252,7 +256,7 @@ class ManagerNode:
             transforms.append(self._transform(stamp, world, self.frame_id, pose) if odom_pose is None else
                               self._transform(stamp, world, odom, self.truth.world_from_odom))
         if transforms:
-            self.tf.sendTransform(transforms)
+            self.pub['tf'].publish(TFMessage(transforms))
 
     def restart_episode(self):
         """After a simulation reset (in the loop): the goal under way ends, the odometry and the
