@@ -17,8 +17,10 @@ synchronous requests. Inputs and outputs are plain Python data, pickled over a p
 """
 import multiprocessing as mp
 import time
+from multiprocessing.reduction import ForkingPickler
 
 from op3_manager.hardware.bus import BulkRead, BusStats
+from op3_manager.hardware.ground_truth import GroundTruth
 from op3_manager.hardware.interface import HardwareInterface, SimulatedWorld
 from op3_manager.hardware.local import build_hardware
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
@@ -47,8 +49,9 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         errors, bus.write_errors = list(bus.write_errors), []
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': world.imu(),
-                'truth': world.truth_sample(),   # made a GroundTruth on the manager's side
+                'truth': world.truth_sample(),   # a GroundTruth when there is time for it (below)
                 'physics': world.cycle_physics_seconds}
+
     def simulate(period):
         """One cycle and its reply, with the seconds this process spent on them."""
         start = time.perf_counter()
@@ -57,18 +60,30 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         out['compute'] = time.perf_counter() - start
         return out
 
+    def prepared(out):
+        """The reply's message, made while the manager has not asked for it yet: the GroundTruth
+        is then made here, and the message pickled, off the manager's path. When the request is
+        already waiting (the simulation is the slower side) the TruthSample goes as it is and the
+        manager makes the GroundTruth (ProcessWorld.ground_truth): the same values either way."""
+        if conn.poll():
+            return None
+        out['truth'] = world.truth_model.truth(out['truth'])
+        return ForkingPickler.dumps(('cycle', out))
+
     conn.send(('ready', dict(reply(), truth_model=world.truth_model)))
     ahead = None  # the reply of the cycle simulated before its request arrived
+    ahead_message = None  # and its message, if it was made before the request came
     while True:
         kind, payload = conn.recv()
         if kind == 'cycle':
             writes, period = payload
             if ahead is None:  # the first cycle: it runs with no writes
                 ahead = simulate(period)
-            conn.send(('cycle', ahead))
+            conn.send_bytes(ahead_message or ForkingPickler.dumps(('cycle', ahead)))
             for method, args in writes:  # this cycle's writes, delivered at the start of the next
                 getattr(bus, method)(*args)
             ahead = simulate(period)
+            ahead_message = prepared(ahead)
         elif kind == 'call':
             name, args, kwargs = payload
             try:
@@ -128,6 +143,8 @@ class ProcessWorld(SimulatedWorld):
         instant the bulk read sampled); never waits for the cycle in flight. Made here from the
         process's TruthSample, once per cycle."""
         sample = self._owner.finished()['truth']
+        if isinstance(sample, GroundTruth):   # made in the process, while it waited for the manager
+            return sample
         if self._truth[0] is not sample:
             self._truth = (sample, self._truth_model.truth(sample))
         return self._truth[1]

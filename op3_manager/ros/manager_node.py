@@ -192,10 +192,9 @@ class ManagerNode:
 
     def publish(self, manager):
         stamp = self.stamp()
-        if self.clock_pub is not None:
-            set_own_time(stamp)
-            if manager.cycle_index % self.clock_every == 0:
-                self.clock_pub.publish(Clock(clock=stamp))
+        if self.clock_pub is not None and manager.cycle_index % self.clock_every == 0:
+            self.clock_pub.publish(Clock(clock=stamp))
+            set_own_time(stamp)   # the node's rospy time: what the other nodes' is
         c = self.controller
         names = c.joint_names
         present = [c.dxls[n].present_position for n in names]
