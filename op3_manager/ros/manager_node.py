@@ -32,7 +32,7 @@ from op3_manager.robot.model import RobotModel
 from op3_manager.ros import conversions as conv
 from op3_manager.ros.navigation import NavigationInterface
 from op3_manager.ros.params import load_section, private
-from op3_manager.ros.publishers import per_cycle_publisher, set_own_time, stop_reading_own_clock
+from op3_manager.ros.publishers import listened, per_cycle_publisher, set_own_time, stop_reading_own_clock
 from op3_manager.ros.simulation import SimulationInterface
 from op3_manager.ros.truth_publisher import TruthPublisher
 from op3_manager.ros.walking_interface import WalkingInterface
@@ -200,12 +200,16 @@ class ManagerNode:
         present = [c.dxls[n].present_position for n in names]
         velocity = [c.dxls[n].present_velocity for n in names]
         effort = [c.dxls[n].present_torque for n in names]
-        goal = [c.dxls[n].goal_position for n in names]
-        self.pub['present'].publish(conv.joint_state(stamp, names, present, velocity, effort, self.frame_id))
-        self.pub['goal'].publish(conv.joint_state(stamp, names, goal, frame_id=self.frame_id))
-        self.pub['joint_states'].publish(conv.joint_state(stamp, names, present, velocity, effort))
-        if manager.imu is not None:
-            self.pub['imu'].publish(conv.imu_msg(stamp, manager.imu, self.imu_frame))
+        goal = [c.dxls[n].goal_position for n in names]  # (lists of 20: cheaper than asking who listens)
+        pub = self.pub
+        if listened(pub['present']):
+            pub['present'].publish(conv.joint_state(stamp, names, present, velocity, effort, self.frame_id))
+        if listened(pub['goal']):
+            pub['goal'].publish(conv.joint_state(stamp, names, goal, frame_id=self.frame_id))
+        if listened(pub['joint_states']):
+            pub['joint_states'].publish(conv.joint_state(stamp, names, present, velocity, effort))
+        if manager.imu is not None and listened(pub['imu']):
+            pub['imu'].publish(conv.imu_msg(stamp, manager.imu, self.imu_frame))
         if c.ownership_changed:
             joints, modules = c.present_modules()
             self.pub['modules'].publish(JointCtrlModule(joint_name=joints, module_name=modules))

@@ -24,7 +24,7 @@ from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.modules.navigator import ACTIVE, NavigationGoal, NavigationStatus
 from op3_manager.msg import WalkToAction, WalkToFeedback, WalkToResult
-from op3_manager.ros.publishers import per_cycle_publisher
+from op3_manager.ros.publishers import listened, per_cycle_publisher
 from op3_manager.robot.kinematics import (inverse_transform, matrix_from_quaternion, quaternion_from_matrix,
                                           rotation_error, wrap_angle, yaw_of)
 
@@ -345,6 +345,9 @@ class NavigationInterface:
         if walker is None:
             return None
         pose = walker.odometry(q, imu_quaternion)
+        if not listened(self.odom_pub):
+            self._last_odom = (stamp.to_sec(), pose)
+            return pose
         msg = Odometry()
         msg.header.stamp, msg.header.frame_id = stamp, self.odom_frame
         msg.child_frame_id = self.node.frame_id

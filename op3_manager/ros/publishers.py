@@ -31,3 +31,10 @@ def set_own_time(stamp):
     """rospy.Time.now() of this node is ``stamp`` from now (what its /clock subscription did)."""
     from rospy.rostime import _set_rostime
     _set_rostime(stamp)
+
+
+def listened(publisher):
+    """Whether a per-cycle message for ``publisher`` has anyone to go to: rospy drops a message
+    without subscribers after it was built; the loop does not build it (a latched topic is
+    always built: its last message waits for later subscribers)."""
+    return publisher.impl.is_latch or publisher.get_num_connections() > 0

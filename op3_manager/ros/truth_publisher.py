@@ -17,7 +17,7 @@ from visualization_msgs.msg import MarkerArray
 
 from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.robot.kinematics import quaternion_from_matrix
-from op3_manager.ros.publishers import per_cycle_publisher
+from op3_manager.ros.publishers import listened, per_cycle_publisher
 from op3_manager.ros.visualization import pose_array, walk_markers
 
 
@@ -100,39 +100,48 @@ class TruthPublisher:
         self._judge_again_at = at
 
     def publish(self, stamp, truth, cycle_index, cycle_seconds):
-        """The truth (world) and the walking references (odom)."""
-        world, odom = self.world, self.odom
+        """The truth (world) and the walking references (odom); a topic nobody listens to is
+        skipped (publishers.listened)."""
+        world, odom, pub = self.world, self.odom, self.pub
         pose = truth.torso_pose
-        self.pub['com'].publish(point_msg(stamp, world, *truth.com))
-        self.pub['cycle_time'].publish(Float64(cycle_seconds * 1e3))
+        if listened(pub['com']):
+            pub['com'].publish(point_msg(stamp, world, *truth.com))
+        if listened(pub['cycle_time']):
+            pub['cycle_time'].publish(Float64(cycle_seconds * 1e3))
         walker = self._walker()
         plan = None if walker is None else walker.plan
         if plan is not None and plan is not self._published_plan:
             self._published_plan = plan
             self.walk_plans[walker.walk_id] = plan
-            self.pub['footsteps'].publish(pose_array(odom, stamp, [s.pose() for s in plan.steps]))
+            pub['footsteps'].publish(pose_array(odom, stamp, [s.pose() for s in plan.steps]))
         landings = self.judge.landed_poses()
         if len(landings) != self._published_landings:
             self._published_landings = len(landings)
-            self.pub['landings'].publish(pose_array(world, stamp, landings))
-        if cycle_index % (self.markers_every * self.truth_every) == 0:
-            self.pub['markers'].publish(walk_markers(stamp, truth, walker, self.node.model.sole_size, landings,
-                                                     self.judge.p['contact_on'], world, odom))
-        msg = PoseStamped()
-        msg.header.stamp, msg.header.frame_id = stamp, world
-        msg.pose.position = Point(*pose[:3, 3])
-        msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
-        self.pub['torso'].publish(msg)
-        self.pub['soles'].publish(pose_array(world, stamp, [truth.sole_poses['left'], truth.sole_poses['right']]))
-        if truth.zmp is not None:
-            self.pub['zmp'].publish(point_msg(stamp, world, truth.zmp[0], truth.zmp[1], 0.0))
+            pub['landings'].publish(pose_array(world, stamp, landings))
+        if cycle_index % (self.markers_every * self.truth_every) == 0 and listened(pub['markers']):
+            pub['markers'].publish(walk_markers(stamp, truth, walker, self.node.model.sole_size, landings,
+                                                self.judge.p['contact_on'], world, odom))
+        if listened(pub['torso']):
+            msg = PoseStamped()
+            msg.header.stamp, msg.header.frame_id = stamp, world
+            msg.pose.position = Point(*pose[:3, 3])
+            msg.pose.orientation = Quaternion(*quaternion_from_matrix(pose))
+            pub['torso'].publish(msg)
+        if listened(pub['soles']):
+            pub['soles'].publish(pose_array(world, stamp, [truth.sole_poses['left'], truth.sole_poses['right']]))
+        if truth.zmp is not None and listened(pub['zmp']):
+            pub['zmp'].publish(point_msg(stamp, world, truth.zmp[0], truth.zmp[1], 0.0))
         if plan is not None and walker.log:
             sample = walker.log[-1]
             zmp_ref, zmp = sample.zmp_reference, sample.zmp_command
-            self.pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
-            self.pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
-            self.pub['com_ref'].publish(point_msg(stamp, odom, *sample.com_reference))
-            self.pub['phase'].publish(String('%s %d' % (sample.phase, sample.step)))
+            if listened(pub['zmp_ref']):
+                pub['zmp_ref'].publish(point_msg(stamp, odom, zmp_ref[0], zmp_ref[1], 0.0))
+            if listened(pub['zmp_mpc']):
+                pub['zmp_mpc'].publish(point_msg(stamp, odom, zmp[0], zmp[1], 0.0))
+            if listened(pub['com_ref']):
+                pub['com_ref'].publish(point_msg(stamp, odom, *sample.com_reference))
+            if listened(pub['phase']):
+                pub['phase'].publish(String('%s %d' % (sample.phase, sample.step)))
 
     def publish_verdicts(self):
         """The judge's verdicts so far (JSON), for tests and dashboards while the run goes on."""
