@@ -246,6 +246,7 @@ class Controller:
     def _write(self):
         ticks = {}
         gains = {g: {} for g in GAIN_ITEMS}
+        active = self._active_warnings   # the texts are made only when a warning starts
         for joint in self.joint_names:
             goal, owner = self._goal_for(joint)
             dxl = self.dxls[joint]
@@ -253,13 +254,16 @@ class Controller:
                 self._warn_once(('nan', joint), STATUS_ERROR, owner,
                                 'goal of %s is %r: refused, holding %.4f rad' % (joint, goal, dxl.goal_position), True)
                 goal = dxl.goal_position
-            else:
-                self._warn_once(('nan', joint), STATUS_ERROR, owner, '', False)
+            elif active:
+                active.discard(('nan', joint))
             info = self.model.by_name[joint]
             clamped = info.clamp(goal)
-            self._warn_once(('limit', joint), STATUS_WARN, owner,
-                            'goal of %s %.4f rad is beyond its limits [%.4f, %.4f]: clamped'
-                            % (joint, goal, info.lower, info.upper), clamped != goal)
+            if clamped != goal:
+                self._warn_once(('limit', joint), STATUS_WARN, owner,
+                                'goal of %s %.4f rad is beyond its limits [%.4f, %.4f]: clamped'
+                                % (joint, goal, info.lower, info.upper), True)
+            elif active:
+                active.discard(('limit', joint))
             dxl.goal_position = clamped
             offset = self.offsets[joint] if self.offsets_enabled else 0.0
             ticks[joint] = self.units.rad_to_tick(clamped + offset)

@@ -26,7 +26,7 @@ from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import check_keys
 from op3_manager.robot.dls import dls_step
 from op3_manager.robot.geometry import yaw_matrix
-from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
+from op3_manager.robot.kinematics import Kinematics, cross, inverse_transform, rotation_error
 
 
 def _task_error(task, com_target, torso_target, other_target):
@@ -191,7 +191,7 @@ class KinematicController:
             if cop is not None and side == support and share >= 1.0 - 1e-6:
                 point = point + sole[:3, :3] @ cop
             lever = point - frames[links, :3, 3]
-            torque[cols] = -np.cross(axes, lever) @ (share * force)
+            torque[cols] = -cross(axes, lever) @ (share * force)
         if support_weight >= 1.0 - 1e-6 and self.compensate_swing:
             swing_cols = slice(6, 12) if support == 'left' else slice(0, 6)
             torque[swing_cols] = weight * self.kin.support_task(q, support, frames).com_jacobian[2][swing_cols]

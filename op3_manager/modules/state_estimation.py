@@ -15,12 +15,12 @@ import math
 
 import numpy as np
 
-from op3_manager.robot.kinematics import matrix_from_quaternion, skew
+from op3_manager.robot.kinematics import cross, matrix_from_quaternion, skew
 
 
 def rotation_between(a, b):
     """The smallest rotation taking unit vector a to unit vector b."""
-    v = np.cross(a, b)
+    v = cross(a, b)
     c = float(np.dot(a, b))
     if np.linalg.norm(v) < 1e-12:
         return np.eye(3)
@@ -28,17 +28,17 @@ def rotation_between(a, b):
     return np.eye(3) + k + k @ k / (1.0 + c)
 
 
-def measured_com(task, sole_pose, imu_quaternion=None):
-    """The CoM in odom (3-vector) from a support task (robot/kinematics.support_task of the
-    measured joints: com, torso_rotation in the sole's frame), the sole's 4x4 odom pose and the
-    IMU's (x, y, z, w) orientation (None: the chain alone)."""
-    com_in_sole = task.com
+def measured_com(support_com, sole_pose, imu_quaternion=None):
+    """The CoM in odom (3-vector) from the measured joints' (CoM, torso rotation) in the sole's
+    frame (robot/kinematics.support_com), the sole's 4x4 odom pose and the IMU's (x, y, z, w)
+    orientation (None: the chain alone)."""
+    com_in_sole, torso_rotation = support_com
     if imu_quaternion is not None:
         imu = matrix_from_quaternion(imu_quaternion)
         up_measured = imu.T[:, 2]                    # the vertical in torso axes, from the IMU
-        up_chain = task.torso_rotation.T[:, 2]       # the sole's normal in torso axes, from the chain
+        up_chain = torso_rotation.T[:, 2]            # the sole's normal in torso axes, from the chain
         tilt = rotation_between(up_chain, up_measured)
-        com_in_sole = task.torso_rotation @ tilt.T @ task.torso_rotation.T @ com_in_sole
+        com_in_sole = torso_rotation @ tilt.T @ torso_rotation.T @ com_in_sole
     return (sole_pose @ np.append(com_in_sole, 1.0))[:3]
 
 

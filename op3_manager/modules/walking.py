@@ -534,7 +534,7 @@ class WalkingModule(MotionModule):
         the root sole and the IMU, placed by the root foot's pose), its bias taken against the
         MPC's prediction for this cycle when the estimate is used bias-corrected."""
         root, _ = self._root(self.plan.phase_at(self.walk.t))
-        com = measured_com(self.kin.support_task(q, root.side), self.walk.feet[root.side], _imu_quaternion(sensors))
+        com = measured_com(self.kin.support_com(q, root.side), self.walk.feet[root.side], _imu_quaternion(sensors))
         corrected = self.p.mpc_state == 'estimated'
         predicted = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0]])
         self.walk.estimated = self.walk.estimator.update(com[:2], predicted if corrected else None)
@@ -545,10 +545,10 @@ class WalkingModule(MotionModule):
         observer's lag, kept continuous when the root sole changes."""
         root, _ = self._root(self.plan.phase_at(self.walk.t))
         imu = _imu_quaternion(sensors)
-        com = measured_com(self.kin.support_task(q, root.side), self.walk.feet[root.side], imu)
+        com = measured_com(self.kin.support_com(q, root.side), self.walk.feet[root.side], imu)
         walk = self.walk
         if walk.observed_root is not None and walk.observed_root != root.side:
-            before = measured_com(self.kin.support_task(q, walk.observed_root), walk.feet[walk.observed_root], imu)
+            before = measured_com(self.kin.support_com(q, walk.observed_root), walk.feet[walk.observed_root], imu)
             walk.observer.rebase(com[:2] - before[:2])
         walk.observed_root = root.side
         position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]])

@@ -16,6 +16,19 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def cross(a, b):
+    """a x b of 3-vectors or (n, 3) rows: np.cross's own products and differences (the same to
+    the bit) without its per-call cost, which for a few vectors is most of the time."""
+    a, b = np.asarray(a), np.asarray(b)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
 def skew(v):
     """The cross-product matrix of a 3-vector: skew(a) @ b = a x b."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
@@ -242,6 +255,20 @@ class Kinematics:
         pose[:3, :3] = rot_sb
         pose[:3, 3] = -rot_sb @ support_pose[:3, 3]
         return pose
+
+    def support_com(self, q, support, frames=None):
+        """(CoM (3,), torso rotation (3x3)) in the ``support`` sole's frame: support_task's com and
+        torso_rotation, to the bit, without its Jacobian (a kept support_task is used as it is)."""
+        q = np.asarray(q, dtype=float)
+        q_key = q.tobytes()
+        task = self._tasks_kept.get((q_key, support))
+        if task is not None:
+            return task.com, task.torso_rotation
+        frames = self._frames_of(q, q_key) if frames is None else frames
+        total_moment = (self._mass_column * self.link_coms(frames)).sum(axis=0)
+        sole_from_base = self.sole_from_base(q, support, frames)
+        torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
+        return torso_rotation @ (total_moment / self.total_mass) + torso_position, torso_rotation
 
     def _compute_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'

@@ -1,4 +1,5 @@
 """Support polygons on flat ground: pure 2D geometry in the world x-y plane (metres)."""
+import functools
 import math
 
 import numpy as np
@@ -8,12 +9,19 @@ def _cross2(o, a, b):
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
+@functools.lru_cache(maxsize=8)
+def _corners_in_sole(length, width):
+    """The corners (4, 4) of a sole rectangle in its own frame, homogeneous (read-only)."""
+    local = np.array([[length / 2, width / 2, 0, 1], [-length / 2, width / 2, 0, 1],
+                      [-length / 2, -width / 2, 0, 1], [length / 2, -width / 2, 0, 1]])
+    local.flags.writeable = False
+    return local
+
+
 def sole_corners(sole_pose, sole_size):
     """The four corners (4, 2) of a sole rectangle of size (length, width) centred on its frame."""
     length, width = sole_size
-    local = np.array([[length / 2, width / 2, 0, 1], [-length / 2, width / 2, 0, 1],
-                      [-length / 2, -width / 2, 0, 1], [length / 2, -width / 2, 0, 1]])
-    return (local @ np.asarray(sole_pose).T)[:, :2]
+    return (_corners_in_sole(float(length), float(width)) @ np.asarray(sole_pose).T)[:, :2]
 
 
 def convex_hull(points):

@@ -9,7 +9,7 @@ import pytest
 from op3_manager import config as cfg
 from op3_manager.robot.dls import dls_step
 from op3_manager.robot.kdl_tree import KdlChains
-from op3_manager.robot.kinematics import inverse_transform, rotation_error
+from op3_manager.robot.kinematics import cross, inverse_transform, rotation_error
 
 N_RANDOM = 100
 
@@ -220,3 +220,19 @@ def test_robot_description_drops_only_the_root_links_inertia():
     others = [name for name in inertial if name != 'body_link']
     assert {k: kept[k] for k in others} == {k: inertial[k] for k in others}
     assert len(list(published.iter('joint'))) == len(list(original.iter('joint')))
+
+
+def test_the_shortcuts_equal_what_they_stand_for_to_the_bit(model, kin):
+    """cross is np.cross, support_com and sole_from_base are support_task's CoM and torso pose,
+    to the bit (the walking verdicts rest on it), on joints the kinematics has not seen."""
+    rng = np.random.default_rng(11)
+    a, b = rng.normal(size=(12, 3)), rng.normal(size=(12, 3))
+    assert np.array_equal(cross(a, b), np.cross(a, b)) and np.array_equal(cross(a[0], b[0]), np.cross(a[0], b[0]))
+    for q in random_configurations(model, 5, seed=12):
+        for support in ('left', 'right'):
+            com, rotation = kin.support_com(q + 1e-3, support)       # not kept: made without the Jacobian
+            pose = kin.sole_from_base(q + 1e-3, support)
+            task = kin.support_task(q + 1e-3, support)
+            assert np.array_equal(com, task.com) and np.array_equal(rotation, task.torso_rotation)
+            assert np.array_equal(pose[:3, :3], task.torso_rotation)
+            assert np.array_equal(pose[:3, 3], task.torso_position)

@@ -7,12 +7,6 @@ import pytest
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com, rotation_between
 
 
-class _Task:
-    def __init__(self, com, torso_rotation):
-        self.com = np.asarray(com, dtype=float)
-        self.torso_rotation = np.asarray(torso_rotation, dtype=float)
-
-
 def _rot_x(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
@@ -47,7 +41,7 @@ def test_without_bias_feedback_the_estimate_is_the_measurement():
 
 def test_measured_com_turns_the_chain_by_the_tilt_the_imu_sees():
     com = [0.0, 0.0, 0.2]
-    flat = _Task(com, np.eye(3))
+    flat = (np.asarray(com, dtype=float), np.eye(3))   # Kinematics.support_com's (CoM, torso rotation)
     sole = np.eye(4)
     assert measured_com(flat, sole) == pytest.approx(com)
     # the IMU sees the torso rolled 0.1 rad while the chain says the sole is flat: the sole rolls
