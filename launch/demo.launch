@@ -5,6 +5,7 @@
   <arg name="results_dir" default="$(env HOME)/op3_results"/>
   <arg name="duration" default="22"/>
   <arg name="record" default="true"/>
+  <arg name="full_bag" default="false"/>  <!-- record.launch's full: the topics the report and playback do not read too -->
   <arg name="gui" default="false"/>
   <arg name="overlay" default="$(find op3_manager)/config/demo.yaml"/>
   <arg name="hardware_overlay" default=""/>
@@ -24,5 +25,6 @@
   </include>
   <include if="$(arg record)" file="$(find op3_manager)/launch/record.launch">
     <arg name="bag" value="$(arg results_dir)/demo.bag"/>
+    <arg name="full" value="$(arg full_bag)"/>
   </include>
 </launch>

@@ -4,7 +4,7 @@
        the bag's times). bag: the output file. full: also the topics the report and the playback
        do not read: the ROBOTIS present and goal joint states and the IMU, /clock, /odom and the
        soles' true poses (562 messages a second of simulated time more, each one a write the loop
-       makes to the recorder; see docs/measurements.md for what they cost). -->
+       makes to the recorder; docs/interface.md says what they cost). -->
   <arg name="bag" default="$(env HOME)/op3_run.bag"/>
   <arg name="full" default="false"/>
   <arg name="more_topics" value="$(eval ('/robotis/present_joint_states /robotis/goal_joint_states /robotis/open_cr/imu /clock /odom /op3/ground_truth/soles') if full else '')"/>
