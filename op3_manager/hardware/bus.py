@@ -11,8 +11,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from op3_manager.hardware.control_table import ControlTableError
-
 
 @dataclass
 class BulkRead:
@@ -104,15 +102,8 @@ class DynamixelBus:
         for kind, item, per_joint in packets:
             if self.silent:
                 per_joint = {joint: value for joint, value in per_joint.items() if joint not in self.silent}
-            if kind == 'bytes':
-                refused = []
-                for joint, data in per_joint.items():
-                    try:
-                        self.tables[joint].write_bytes(item, data)
-                    except ControlTableError as exc:
-                        refused.append((joint, str(exc)))
-            else:
-                refused = self.servos.sync_write(item, per_joint)
+            write = self.servos.raw_write if kind == 'bytes' else self.servos.sync_write
+            refused = write(item, per_joint)
             for joint, reason in refused:
                 self.stats.refused_writes += 1
                 self.write_errors.append((joint, item, reason))

@@ -121,14 +121,13 @@ class SimulatedServos:
                 self._indices[key] = indices
         return indices
 
+    def raw_write(self, start_item, values):
+        """WriteControlTable packets ({joint: bytes} from ``start_item``), as each table takes them.
+        Returns (joint, reason) for each write refused."""
+        return _each(values, lambda joint, data: self.tables[joint].write_bytes(start_item, data))
+
     def _write_each(self, item_name, values):
-        refused = []
-        for joint, value in values.items():
-            try:
-                self.tables[joint].write(item_name, value)
-            except ControlTableError as exc:
-                refused.append((joint, str(exc)))
-        return refused
+        return _each(values, lambda joint, value: self.tables[joint].write(item_name, value))
 
     def run_cycle(self, duration):
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""
@@ -149,3 +148,14 @@ class SimulatedServos:
         q, v = backend.joint_states()
         bank.sample_present(q, v)
         backend.end_cycle(duration)
+
+
+def _each(values, write):
+    """write(joint, value) for each of ``values`` ({joint: value}); (joint, reason) of each refused."""
+    refused = []
+    for joint, value in values.items():
+        try:
+            write(joint, value)
+        except ControlTableError as exc:
+            refused.append((joint, str(exc)))
+    return refused
