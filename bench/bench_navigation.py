@@ -11,14 +11,12 @@ import numpy as np
 
 from common import percentiles_us, time_calls, write_result
 from op3_manager import config as cfg
-from op3_manager.framework.manager import Manager
-from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.evaluation.in_process import InProcessRobot
 from op3_manager.modules.footsteps import Footstep
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.modules.planner import StepLimits, plan_to_goal
 from op3_manager.modules.velocity_walk import VelocityCommand
 from op3_manager.robot.kinematics import yaw_of
-from op3_manager.robot.model import RobotModel
 
 GOALS = {'forward_1m': (1.0, 0.0, 0.0), 'left_0.3m': (0.0, 0.3, 0.0), 'turn_90deg': (0.0, 0.0, math.pi / 2),
          'diagonal_0.8_0.4_90deg': (0.8, 0.4, math.pi / 2)}
@@ -36,11 +34,9 @@ def planning():
 
 
 def turning(goal_deg=90.0):
-    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
-    hardware = build_hardware(model, load_hardware_config())
-    manager = Manager(model, hardware, cfg.load_yaml('manager.yaml')['manager'])
-    c = manager.controller
-    walker, navigator = c.modules['walking_module'], c.modules['navigator']
+    robot = InProcessRobot()
+    manager, c, walker = robot.manager, robot.controller, robot.walker
+    navigator = c.modules['navigator']
     mpc_times = []
     solve = walker._mpc
 
@@ -53,10 +49,7 @@ def turning(goal_deg=90.0):
     cycles, walk_cycle = [], []
 
     def step():
-        manager.step()
-        q = np.array([c.dxls[n].present_position for n in model.joint_names])
-        if manager.imu is not None:
-            walker.odometry(q, manager.imu['orientation'])
+        robot.step()
         if walker.plan is not None and 'walking_module' in c.module_times:
             walk_cycle.append(c.module_times['walking_module'])
     step()
@@ -67,8 +60,8 @@ def turning(goal_deg=90.0):
         cycles.append(manager.last_stages['cycle'])
         if navigator.state not in ('accepted', 'standing', 'walking', 'sitting') and manager.now > 1.0:
             break
-    truth = hardware.world.ground_truth()
-    hardware.close()
+    truth = robot.world.ground_truth()
+    robot.close()
     return {'goal_deg': goal_deg, 'outcome': navigator.state, 'reason': navigator.reason,
             'mpc_both_axes': percentiles_us(mpc_times), 'walking_module_cycle': percentiles_us(walk_cycle),
             'robot_seconds': manager.now, 'wall_seconds': time.perf_counter() - wall,
@@ -84,18 +77,12 @@ def top_speed(vx, vy, wz, seconds=10.0):
     """Walk by velocity at (vx, vy, wz) (saturated by the walking module) from standing for
     ``seconds`` of robot time after the first step; the true torso's mean velocity in the
     start's axes (m/s, m/s, rad/s), unwrapping the yaw cycle by cycle."""
-    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
-    hardware = build_hardware(model, load_hardware_config())
-    manager = Manager(model, hardware, cfg.load_yaml('manager.yaml')['manager'])
-    c = manager.controller
-    walker = c.modules['walking_module']
+    robot = InProcessRobot()
+    manager, c, walker = robot.manager, robot.controller, robot.walker
 
     def step():
-        manager.step()
-        q = np.array([c.dxls[n].present_position for n in model.joint_names])
-        if manager.imu is not None:
-            walker.odometry(q, manager.imu['orientation'])
-        return hardware.world.ground_truth()
+        robot.step()
+        return robot.world.ground_truth()
     while manager.now < 5.0:
         truth = step()
     command = VelocityCommand(vx, vy, wz, 'bench')
@@ -114,7 +101,7 @@ def top_speed(vx, vy, wz, seconds=10.0):
             last_yaw = pose[2]
             if manager.now >= first_step + seconds:
                 break
-    hardware.close()
+    robot.close()
     c0, s0 = math.cos(start[2]), math.sin(start[2])
     d = pose[:2] - start[:2]
     return {'command': [vx, vy, wz], 'saturated_to': list(walker.velocity_params.max_velocity()),

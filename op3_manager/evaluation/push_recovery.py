@@ -17,11 +17,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from op3_manager import config as cfg
-from op3_manager.framework.manager import Manager
-from op3_manager.hardware.factory import build_hardware, load_hardware_config
+from op3_manager.evaluation.in_process import InProcessRobot
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.robot.kinematics import wrap_angle, yaw_of
-from op3_manager.robot.model import RobotModel
 
 DIRECTIONS = {'left': (0.0, 1.0), 'right': (0.0, -1.0), 'forward': (1.0, 0.0), 'backward': (-1.0, 0.0)}
 MAX_TILT_DEG = 20.0
@@ -62,26 +60,16 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
     """One push of ``impulse`` N s in ``case``; ``walking_overrides`` (a dict merged into the
     walking config of every module that reads it) selects e.g. the closed loop. The result's
     details hold the landings the step adaptation moved and the early touch-downs it held."""
-    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
-    hardware = build_hardware(model, load_hardware_config())
-    manager_cfg = cfg.load_yaml('manager.yaml')['manager']
     overrides = cfg.merged(walking_overrides or {}, IN_PLACE if case.activity == 'walk_in_place' else {})
-    for module in manager_cfg['motion_modules']:
-        if module.get('params', {}).get('config') == 'walking.yaml' and overrides:
-            module['params']['overrides'] = overrides
-    manager = Manager(model, hardware, manager_cfg)
-    c = manager.controller
-    walker, navigator = c.modules['walking_module'], c.modules['navigator']
-    world = hardware.world
+    robot = InProcessRobot({'walking.yaml': overrides})
+    manager, c, world = robot.manager, robot.controller, robot.world
+    walker, navigator = robot.walker, c.modules['navigator']
     max_tilt, touched = 0.0, set()
     adapted, held = {}, set()          # (walk id, step) -> the landing's offset; steps held at an early touch-down
 
     def step():
         nonlocal max_tilt
-        manager.step()
-        q = np.array([c.dxls[n].present_position for n in model.joint_names])
-        if manager.imu is not None:
-            walker.odometry(q, manager.imu['orientation'])
+        robot.step()
         truth = world.ground_truth()
         max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth.torso_pose[2, 2])))))
         touched.update(truth.non_sole_contacts)
@@ -98,7 +86,7 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
 
     def trial():
             step()
-            manager.submit(lambda: (c.send_command('stand_module', 'stand'), c.enable_module('stand_module')))
+            robot.stand_up()
             while manager.now < stand_until:
                 truth = step()
             start = _world_stance(truth)
@@ -159,8 +147,7 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         result.details['early_touchdowns'] = sorted(held)
         return result
     finally:
-        manager.close()
-        hardware.close()
+        robot.close()
 
 
 def largest_survived(case, resolution=0.05, ceiling=4.0, **trial_args):

@@ -10,10 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from op3_manager import config as cfg
-from op3_manager.framework.manager import Manager
-from op3_manager.hardware.factory import build_hardware, load_hardware_config
-from op3_manager.robot.model import RobotModel
+from op3_manager.evaluation.in_process import InProcessRobot
 
 
 @dataclass(frozen=True)
@@ -29,29 +26,18 @@ class StandingZmpNoise:
 def standing_zmp_noise(stand_until=12.0, window=3.0, leg_gains=None):
     """Stand up, then measure over ``window`` s of standing (robot time). ``leg_gains``
     ({p, i, d}, Dynamixel units): the stand module's leg servo gains instead of the config's."""
-    model = RobotModel.load(cfg.load_yaml('robot.yaml')['robot'])
-    hardware = build_hardware(model, load_hardware_config())
-    manager_cfg = cfg.load_yaml('manager.yaml')['manager']
-    if leg_gains is not None:
-        for module in manager_cfg['motion_modules']:
-            if module['name'] == 'stand_module':
-                module['params']['overrides'] = {'servo_gains': {'legs': dict(leg_gains)}}
-    manager = Manager(model, hardware, manager_cfg)
-    c = manager.controller
-    try:
-        manager.step()
-        manager.submit(lambda: (c.send_command('stand_module', 'stand'), c.enable_module('stand_module')))
-        while manager.now < stand_until:
-            manager.step()
+    overrides = {} if leg_gains is None else {'stand_module': {'servo_gains': {'legs': dict(leg_gains)}}}
+    with InProcessRobot(overrides) as robot:
+        robot.step(odometry=False)
+        robot.stand_up()
+        while robot.now < stand_until:
+            robot.step(odometry=False)
         rows = []
-        while manager.now < stand_until + window:
-            manager.step()
-            truth = hardware.world.ground_truth()
+        while robot.now < stand_until + window:
+            robot.step(odometry=False)
+            truth = robot.world.ground_truth()
             rows.append(np.concatenate([truth.zmp, truth.zmp_last_substep, truth.com[:2],
                                         [np.linalg.norm(truth.torso_twist[1])]]))
-    finally:
-        manager.close()
-        hardware.close()
     a = np.array(rows)
 
     def pair(values):
