@@ -37,6 +37,9 @@ class JointBackend:
         """World ground truth, where the backend has a world (None here)."""
         return None
 
+    def close(self):
+        """Release what the backend holds (a simulator's connection); default nothing."""
+
     def state_digest(self):
         """Bytes identifying the full physical state (for determinism checks)."""
         q, v = self.joint_states()

@@ -19,8 +19,7 @@ class Hardware(HardwareInterface):
         return self.world.cycle_physics_seconds
 
     def close(self):
-        if hasattr(self.world, 'close'):
-            self.world.close()
+        self.world.close()
 
 
 def build_hardware(model, hw_cfg, backend='pybullet', gui=None, initial_q=None, rigid_inertia=0.01):
