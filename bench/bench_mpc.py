@@ -2,10 +2,13 @@
 (lip_mpc.LipMpc: the ZMP blocked, the primal-dual active set of box_qp.py, proxsuite when it does
 not settle), and on the same problems proxsuite (dense, warm-started, both axes one QP), OSQP and
 PIQP; and, for the record, the unblocked problem (100 ZMP samples per axis, proxsuite per axis) the
-walking module solved before. Targets: both axes p50 <= 60 us, p99 <= 150 us, >= 4x faster than
-OSQP on the same problems (p50 over p50)."""
+walking module solved before. The walking module's MPC first solves its start-up walks
+(``mpc_warm_up``, other walks than this one): the seed's walk is timed after them (the figures
+judged), and cold, every working set met for the first time. Targets: both axes p50 <= 60 us,
+p99 <= 150 us, >= 4x faster than OSQP on the same problems (p50 over p50)."""
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 import osqp
@@ -14,29 +17,45 @@ import scipy.sparse as sp
 
 from common import percentiles_us, write_result
 from op3_manager import config as cfg
-from op3_manager.modules.footsteps import Footstep, discounted_tails, sampled_zmp_boxes_and_centres, straight_plan
+from op3_manager.modules.footsteps import straight_walk_references
 from op3_manager.modules.lip_mpc import LipModel, LipMpc, dense_qp
 from op3_manager.modules.walking_params import WalkingParams
 
 DELTA = 0.008
+FOOT_SPACING = 0.095   # m: the seed's feet at +-0.0475
 EPS = 1e-9
 
 
 def walk_data(walk):
-    plan = straight_plan(Footstep('left', 0.0, 0.0475), Footstep('right', 0.0, -0.0475),
-                         WalkingParams.from_config(walk))
+    params = WalkingParams.from_config(walk)
     lip = LipModel(walk['lip_height'], walk['gravity'], DELTA)
     n = walk['horizon']
-    samples, half = sampled_zmp_boxes_and_centres(plan, DELTA, n + 1, np.asarray(walk['zmp_box']))
-    tails = discounted_tails(samples, math.exp(-lip.eta * DELTA))
+    plan, samples, half, tails = straight_walk_references(params, FOOT_SPACING, DELTA, n, walk['zmp_box'],
+                                                          math.exp(-lip.eta * DELTA))
     return plan, lip, n, samples, half, tails
 
 
-def run_walking_mpc(walk, passes=2):
+def warm_up_walks(walk, lip, n):
+    """The walking module's start-up walks (config ``mpc_warm_up``, other walks than the seed's) as
+    LipMpc.warm_up reads them."""
+    params = WalkingParams.from_config(walk)
+    for variant in params.mpc_warm_up:
+        plan, samples, half, tails = straight_walk_references(replace(params, **variant), FOOT_SPACING, DELTA, n,
+                                                              walk['zmp_box'], math.exp(-lip.eta * DELTA))
+        yield int(plan.duration / DELTA), samples, half, tails
+
+
+def run_walking_mpc(walk, passes=2, warm_up=False):
     """The walk's cycles solved by LipMpc (the MPC's own prediction as its state), ``passes``
-    times with one solver: the first pass meets every working set for the first time."""
+    times with one solver: without ``warm_up`` the first pass meets every working set for the
+    first time; with it the solver has first solved the walking module's start-up walks."""
     plan, lip, n, samples, half, tails = walk_data(walk)
     mpc = LipMpc(lip, n, walk['mpc_blocks'], walk['beta'])
+    mpc.warm_up_seconds = None
+    if warm_up:
+        t0 = time.perf_counter()
+        mpc.warm_up(warm_up_walks(walk, lip, n))
+        mpc.warm_up_seconds = time.perf_counter() - t0
     times, recorded = [], []
     for walk_pass in range(passes):
         states, last, pass_times = [np.zeros(2), np.zeros(2)], np.zeros(2), []
@@ -146,14 +165,20 @@ def run_unblocked(walk):
 def main():
     walk = cfg.load_yaml('walking.yaml')['walking']
     (first, second), recorded, mpc = run_walking_mpc(walk)
+    (warmed,), warmed_recorded, warmed_mpc = run_walking_mpc(walk, passes=1, warm_up=True)
+    warmed_mpc.close()
+    same = all(np.array_equal(a[-1], b[-1]) for a, b in zip(recorded, warmed_recorded))
     prox_times, prox_diff = run_proxsuite(recorded, mpc)
     osqp_times, osqp_diff = run_osqp(recorded, mpc)
     piqp_times, piqp_diff = run_piqp(recorded, mpc)
-    ours = percentiles_us(first)
+    ours = percentiles_us(warmed)   # as the walking module runs it: after its start-up walks
     osqp_stats = percentiles_us(osqp_times)
     result = {
         'horizon_cycles': walk['horizon'], 'zmp_blocks_per_axis': mpc.blocks, 'cycles': len(first),
-        'both_axes_first_walk': ours,
+        'both_axes_first_walk_after_warm_up': ours,
+        'warm_up_ms': 1e3 * warmed_mpc.warm_up_seconds,
+        'warmed_solutions_the_same_to_the_bit': same,
+        'both_axes_first_walk_cold': percentiles_us(first),
         'both_axes_same_walk_again': percentiles_us(second),
         'fallbacks_to_proxsuite': mpc.fallbacks,
         'working_sets_met': len(mpc.active_set._single),

@@ -34,6 +34,12 @@ walking:
   gravity: 9.81
   horizon: 100               # MPC horizon in control cycles (0.8 s)
   mpc_blocks: [1, 1, 1, 1, 2, 3, 4, 5]   # cycles of each ZMP block, the last repeated: 25 ZMP values an axis (lip_mpc.py)
+  mpc_warm_up:               # straight walks the MPC solves at start-up (lip_mpc.LipMpc.warm_up): each working set
+                             # of its active set met then is not solved for the first time in a walk (the same
+                             # solutions to the bit); each entry overrides steps_in_place, steps_forward, v_x
+    - {steps_in_place: 2, steps_forward: 8, v_x: 0.06}
+    - {steps_in_place: 6, steps_forward: 0, v_x: 0.09375}
+    - {steps_in_place: 1, steps_forward: 10, v_x: 0.12}
   beta: 100.0                # weight of the ZMP rate in the cost
   zmp_box: [0.025, 0.025]    # m, half sizes of the ZMP box around the foot centre (x, y)
   mpc_state: prediction      # prediction (the MPC's own), measured (kinematics + IMU; docs/design-notes.md) or

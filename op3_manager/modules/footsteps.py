@@ -313,3 +313,13 @@ def straight_plan(left, right, params):
         feet[swing] = target
         support = swing
     return GaitPlan(left, right, steps, params.first_support, t_ss, t_ds, params.t_initial_ds, params.t_final_ds)
+
+
+def straight_walk_references(params, foot_spacing, delta, horizon, half_sizes, decay):
+    """The straight walk of ``params`` (straight_plan, the feet ``foot_spacing`` m apart at the
+    origin) as the MPC reads it: (plan, ZMP box centres (N, 2), half sizes (N, 2), tails (N, 2)),
+    sampled every ``delta`` s with ``horizon`` samples beyond its end."""
+    half_spacing = 0.5 * float(foot_spacing)
+    plan = straight_plan(Footstep('left', 0.0, half_spacing), Footstep('right', 0.0, -half_spacing), params)
+    samples, half = sampled_zmp_boxes_and_centres(plan, delta, horizon + 1, np.asarray(half_sizes, dtype=float))
+    return plan, samples, half, discounted_tails(samples, decay)

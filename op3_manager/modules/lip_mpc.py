@@ -100,6 +100,7 @@ class LipMpc:
         self.active_set = BoxEqualityQp(self.hessian, self.stability_row[None, :], copies=2)
         # a real-time bound on both: an infeasible problem (a state the box cannot capture) must
         # not run for seconds
+        self._eps, self._max_iter, self._max_iter_inner = solver_eps, max_iter, max_iter_inner
         self.fallback = dense_qp(2 * nb, 2, solver_eps, max_iter, max_iter_inner)
         self._fallback_ready = False
         # a state the box cannot capture: the stability equality as a penalty of this weight
@@ -167,6 +168,25 @@ class LipMpc:
             self.soft.update(g=g_soft, l=lo.ravel(), u=hi.ravel())
         self.soft.solve()
         return np.clip(np.array(self.soft.results.x).reshape(2, self.blocks), lo, hi)
+
+    def warm_up(self, walks):
+        """Solve whole walks (each (cycles, ZMP box centres (cycles + N, 2), half sizes, tails),
+        from rest, the MPC's own prediction as its state) so that the working sets they meet are
+        kept: the active set's map of a working set depends on that set alone (box_qp.py), so a
+        walk afterwards gets the same solutions, to the bit, without computing those maps then.
+        Then the solver starts afresh: no bound held, new fallback QPs, no fallback counted."""
+        n = self.n
+        for cycles, samples, half, tails in walks:
+            states, last = [np.zeros(2), np.zeros(2)], np.zeros(2)
+            for k in range(cycles):
+                u = self.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])
+                states = [self.lip.step(states[axis], u[axis, 0]) for axis in range(2)]
+                last = u[:, 0].copy()
+        self.active_set.restart()
+        self.fallback = dense_qp(2 * self.blocks, 2, self._eps, self._max_iter, self._max_iter_inner)
+        self.soft = dense_qp(2 * self.blocks, 0, self._eps, self._max_iter, self._max_iter_inner)
+        self._fallback_ready = self._soft_ready = False
+        self.solved, self.status, self.fallbacks = True, 'solved', 0
 
     def zmp_sequence(self, u):
         """The cycle-grid ZMP (N, 2) of block values u (2, blocks)."""

@@ -37,6 +37,7 @@ class WalkingParams:
     gravity: float                  # m/s^2
     horizon: int                    # MPC horizon in control cycles
     mpc_blocks: tuple               # control cycles of the ZMP blocks (move blocking), the last repeated
+    mpc_warm_up: tuple              # straight walks solved at start-up: ({steps_in_place, steps_forward, v_x}, ...)
     beta: float                     # weight of the ZMP rate in the MPC's cost
     zmp_box: tuple                  # m, half sizes (x, y) of the ZMP box around the foot's centre
     mpc_state: str                  # prediction, measured or estimated
@@ -82,6 +83,11 @@ class WalkingParams:
         v['closing_step'] = bool(v['closing_step'])
         v['zmp_box'] = tuple(float(x) for x in v['zmp_box'])
         v['mpc_blocks'] = tuple(int(x) for x in v['mpc_blocks'])
+        keys = {'steps_in_place': int, 'steps_forward': int, 'v_x': float}
+        for walk in v['mpc_warm_up']:
+            if set(walk) != set(keys):
+                raise ConfigError('%s.mpc_warm_up: each walk has %s, not %s' % (where, ', '.join(keys), sorted(walk)))
+        v['mpc_warm_up'] = tuple({k: keys[k](walk[k]) for k in keys} for walk in v['mpc_warm_up'])
         for name, allowed in (('mpc_state', MPC_STATES), ('footstep_feedback', FOOTSTEP_FEEDBACK),
                               ('first_support', ('left', 'right'))):
             if v[name] not in allowed:
