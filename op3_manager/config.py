@@ -38,3 +38,12 @@ def merged(base, override):
         else:
             out[key] = copy.deepcopy(value)
     return out
+
+
+def positive_count(section, key, where):
+    """``section[key]`` as a whole number of at least 1 (a count of cycles, say), or a ConfigError
+    naming ``where`` and the key."""
+    value = section.get(key)
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ConfigError('%s.%s: %r is not a whole number of at least 1' % (where, key, value))
+    return value

@@ -22,6 +22,7 @@ from std_msgs.msg import Bool, String
 from sensor_msgs.msg import JointState
 from tf2_msgs.msg import TFMessage
 
+from op3_manager import config as cfg
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
@@ -66,8 +67,8 @@ class ManagerNode:
         self._subscribe(topics)
         self.results_dir = private('results_dir', '')
         self.truth = TruthPublisher(self, load_section('evaluation.yaml', 'evaluation', '~evaluation'))
-        self.truth_every = int(self.ros_cfg['ground_truth_every'])
-        self.clock_every = int(self.ros_cfg['clock_every'])
+        self.truth_every = cfg.positive_count(self.ros_cfg, 'ground_truth_every', 'config/manager.yaml ros')
+        self.clock_every = cfg.positive_count(self.ros_cfg, 'clock_every', 'config/manager.yaml ros')
         self.navigation = NavigationInterface(self, self.ros_cfg['navigation'])
         self.simulation = SimulationInterface(self, self.ros_cfg['simulation'])
         names = (self.ros_cfg['navigation']['navigator'], self.ros_cfg['navigation']['walker'])

@@ -15,6 +15,7 @@ from geometry_msgs.msg import Point, PointStamped, PoseArray, PoseStamped, Quate
 from std_msgs.msg import Float64, String
 from visualization_msgs.msg import MarkerArray
 
+from op3_manager import config as cfg
 from op3_manager.evaluation.balance import BalanceJudge
 from op3_manager.robot.kinematics import quaternion_from_matrix
 from op3_manager.ros.publishers import listened, per_cycle_publisher
@@ -41,8 +42,8 @@ class TruthPublisher:
         self.leg_joint = judge['leg_joint']
         self.activities = judge['activities']      # module -> (label while it runs, label once it stopped)
         self.walker_name = ros['navigation']['walker']
-        self.truth_every = int(ros['ground_truth_every'])
-        self.markers_every = int(ros['markers_every'])
+        self.truth_every = cfg.positive_count(ros, 'ground_truth_every', 'config/manager.yaml ros')
+        self.markers_every = cfg.positive_count(ros, 'markers_every', 'config/manager.yaml ros')
 
         def latched(name, msg_type):
             return rospy.Publisher(topics[name], msg_type, queue_size=1, latch=True)

@@ -46,3 +46,10 @@ def test_the_velocity_walking_section_is_strict_too():
     section['limits']['forwards'] = 0.1
     with pytest.raises(ConfigError, match='velocity_walking.limits: unknown forwards'):
         VelocityWalkParams.from_config(section, WALKING['planner'])
+
+
+@pytest.mark.parametrize('value', [0, -2, 1.5, '2', True, None])
+def test_a_count_of_cycles_is_a_whole_number_of_at_least_one(value):
+    assert cfg.positive_count({'clock_every': 3}, 'clock_every', 'config/manager.yaml ros') == 3
+    with pytest.raises(ConfigError, match=r'config/manager.yaml ros.clock_every: .* is not a whole number'):
+        cfg.positive_count({'clock_every': value}, 'clock_every', 'config/manager.yaml ros')
