@@ -52,6 +52,7 @@ class TableBank:
         self.tables = {name: ControlTable(layout, overrides.get(name), memory=self.memory[i])
                        for i, name in enumerate(self.names)}
         self._columns = {}
+        self._bounds = {}    # items -> their (minimum, maximum) columns, for set_columns
 
     def column(self, name):
         """The item ``name`` of every servo, (servos,) integers in raw units; a view of the memory."""
@@ -62,11 +63,19 @@ class TableBank:
             self._columns[name] = view
         return view
 
-    def set_column(self, name, values):
-        """The firmware's update of an item on every servo (read-only items included), each value
-        clipped to the item's range as ``ControlTable.set`` does."""
-        item = self.layout.item(name)
-        self.column(name)[:] = np.clip(np.asarray(values, dtype=np.int64), item.minimum, item.maximum)
+    def set_columns(self, names, values):
+        """The firmware's update of several items on every servo (read-only items included):
+        ``values`` (items, servos) integers, each clipped to its item's range as ``ControlTable.set``
+        does."""
+        names = tuple(names)
+        bounds = self._bounds.get(names)
+        if bounds is None:
+            items = [self.layout.item(name) for name in names]
+            bounds = (np.array([[item.minimum] for item in items]), np.array([[item.maximum] for item in items]))
+            self._bounds[names] = bounds
+        clipped = np.minimum(np.maximum(np.asarray(values, dtype=np.int64), bounds[0]), bounds[1])
+        for name, row in zip(names, clipped):
+            self.column(name)[:] = row
 
 
 class ControlTableLayout:

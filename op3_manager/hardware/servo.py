@@ -54,14 +54,9 @@ class ServoBank:
         self._timing_overload = False   # some timer is above zero (else the watch has nothing to add)
         self.torque = np.zeros(n)
         self.pwm = np.zeros(n)
-        self.present_ticks = np.full(n, float(self.zero_tick))
         self._ticks_per_rad = 1.0 / self.rad_per_tick
         self._arrays = {}
         self._refresh_all()
-        items = [table_bank.layout.item(name) for name in PRESENT_ITEMS]
-        self._present_columns = [table_bank.column(name) for name in PRESENT_ITEMS]
-        self._present_bounds = (np.array([[item.minimum] for item in items]),
-                                np.array([[item.maximum] for item in items]))
         for i, table in enumerate(self.tables):
             table.listeners.append(lambda item, i=i: self._refresh(i, item.name))
 
@@ -103,18 +98,12 @@ class ServoBank:
                 table.set('torque_enable', 0)  # the firmware keeps torque off until a reboot
             self.integral[i] = 0.0
             self.vel_integral[i] = 0.0
-        a = self._arrays
-        if item_name in a:
-            a[item_name][i] = self.tables[i].get(item_name)
-            if item_name == 'goal_position':  # the hot path: one goal, clamped to the position limits
-                self._goal[i] = min(max(a['goal_position'][i], a['min_position_limit'][i]), a['max_position_limit'][i])
-                self._goal_less_zero[i] = self._goal[i] - self.zero_tick
-            else:
-                self._derive()
+        self.refresh_item(item_name, i)
 
     def refresh_item(self, item_name, indices):
-        """After a write of ``item_name`` (not torque_enable) to the servos ``indices`` (an
-        integer array): the same refresh as each servo's listener, once for all of them."""
+        """After a write of ``item_name`` to the servos ``indices`` (an index or an integer array):
+        the firmware's cache of it (and what is derived from it) from the tables. A torque_enable
+        write has its own side effects first (``_refresh``, the tables' listener)."""
         a = self._arrays
         if item_name not in a:
             return
@@ -200,11 +189,8 @@ class ServoBank:
 
     def sample_present(self, position, velocity):
         """Write the present_* items as the firmware would (ticks, velocity and current units)."""
-        self.present_ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
+        ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
         current = self.torque / self.tau_stall * self.i_stall / self.current_unit
         vel_units = velocity / self.rad_s_per_vel_unit
         # astype truncates toward zero, as the firmware's conversion does
-        raw = np.array((self.present_ticks, vel_units, current, self.pwm)).astype(np.int64)
-        np.minimum(np.maximum(raw, self._present_bounds[0], out=raw), self._present_bounds[1], out=raw)
-        for column, values in zip(self._present_columns, raw):
-            column[:] = values
+        self.table_bank.set_columns(PRESENT_ITEMS, np.array((ticks, vel_units, current, self.pwm)).astype(np.int64))

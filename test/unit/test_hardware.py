@@ -78,9 +78,8 @@ def test_table_bank_columns_are_the_tables_items(device):
     bank.column('position_d_gain')[1] = 77               # and a column's write the table's
     assert bank.tables['b'].get('position_d_gain') == 77
     # the firmware's update of every servo: clipped to each item's range, as ControlTable.set does
-    for name, values in zip(('present_position', 'present_velocity', 'present_current', 'present_pwm'),
-                            ([3000, -7], [5, 2000], [-40, 0], [100, -900])):
-        bank.set_column(name, values)
+    bank.set_columns(('present_position', 'present_velocity', 'present_current', 'present_pwm'),
+                     [[3000, -7], [5, 2000], [-40, 0], [100, -900]])
     expected = [(3000, 5, -40, 100), (-7, 1023, 0, -885)]
     for name, values in zip(('a', 'b'), expected):
         table = bank.tables[name]
