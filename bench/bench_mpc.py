@@ -8,7 +8,6 @@ judged), and cold, every working set met for the first time. Targets: both axes 
 p99 <= 150 us, >= 4x faster than OSQP on the same problems (p50 over p50)."""
 import math
 import time
-from dataclasses import replace
 
 import numpy as np
 import osqp
@@ -17,12 +16,12 @@ import scipy.sparse as sp
 
 from common import percentiles_us, write_result
 from op3_manager import config as cfg
-from op3_manager.modules.footsteps import straight_walk_references
+from op3_manager.modules.footsteps import straight_walk_references, warm_up_walks
 from op3_manager.modules.lip_mpc import LipModel, LipMpc, dense_qp
 from op3_manager.modules.walking_params import WalkingParams
 
 DELTA = 0.008
-FOOT_SPACING = 0.095   # m: the seed's feet at +-0.0475
+FOOT_SPACING = cfg.load_yaml('walking.yaml')['planner']['foot_spacing']   # m: the seed's feet side by side
 EPS = 1e-9
 
 
@@ -35,16 +34,6 @@ def walk_data(walk):
     return plan, lip, n, samples, half, tails
 
 
-def warm_up_walks(walk, lip, n):
-    """The walking module's start-up walks (config ``mpc_warm_up``, other walks than the seed's) as
-    LipMpc.warm_up reads them."""
-    params = WalkingParams.from_config(walk)
-    for variant in params.mpc_warm_up:
-        plan, samples, half, tails = straight_walk_references(replace(params, **variant), FOOT_SPACING, DELTA, n,
-                                                              walk['zmp_box'], math.exp(-lip.eta * DELTA))
-        yield int(plan.duration / DELTA), samples, half, tails
-
-
 def run_walking_mpc(walk, passes=2, warm_up=False):
     """The walk's cycles solved by LipMpc (the MPC's own prediction as its state), ``passes``
     times with one solver: without ``warm_up`` the first pass meets every working set for the
@@ -54,7 +43,7 @@ def run_walking_mpc(walk, passes=2, warm_up=False):
     mpc.warm_up_seconds = None
     if warm_up:
         t0 = time.perf_counter()
-        mpc.warm_up(warm_up_walks(walk, lip, n))
+        mpc.warm_up(warm_up_walks(WalkingParams.from_config(walk), FOOT_SPACING, DELTA, n, math.exp(-lip.eta * DELTA)))
         mpc.warm_up_seconds = time.perf_counter() - t0
     times, recorded = [], []
     for walk_pass in range(passes):

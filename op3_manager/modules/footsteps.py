@@ -8,7 +8,7 @@ first support foot; after the last, a final one brings it back between the feet.
 """
 import bisect
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.signal import lfilter
@@ -323,3 +323,12 @@ def straight_walk_references(params, foot_spacing, delta, horizon, half_sizes, d
     plan = straight_plan(Footstep('left', 0.0, half_spacing), Footstep('right', 0.0, -half_spacing), params)
     samples, half = sampled_zmp_boxes_and_centres(plan, delta, horizon + 1, np.asarray(half_sizes, dtype=float))
     return plan, samples, half, discounted_tails(samples, decay)
+
+
+def warm_up_walks(params, foot_spacing, delta, horizon, decay):
+    """``params.mpc_warm_up``'s straight walks (each overrides steps_in_place, steps_forward and
+    v_x of ``params``) as lip_mpc.LipMpc.warm_up reads them: (cycles, centres, half sizes, tails)."""
+    for walk in params.mpc_warm_up:
+        plan, samples, half, tails = straight_walk_references(replace(params, **walk), foot_spacing, delta, horizon,
+                                                              params.zmp_box, decay)
+        yield int(plan.duration / delta), samples, half, tails

@@ -100,15 +100,18 @@ class LipMpc:
         self.active_set = BoxEqualityQp(self.hessian, self.stability_row[None, :], copies=2)
         # a real-time bound on both: an infeasible problem (a state the box cannot capture) must
         # not run for seconds
-        self._eps, self._max_iter, self._max_iter_inner = solver_eps, max_iter, max_iter_inner
-        self.fallback = dense_qp(2 * nb, 2, solver_eps, max_iter, max_iter_inner)
-        self._fallback_ready = False
+        self._qp_settings = (solver_eps, max_iter, max_iter_inner)
         # a state the box cannot capture: the stability equality as a penalty of this weight
         # (per m^2 of x_u's miss, against the cost's O(1e3) per m^2 of ZMP), so that the ZMP
         # applied stays in its box and misses the stability constraint the least
         self.soft_weight = 1e7
-        self.soft = dense_qp(2 * nb, 0, solver_eps, max_iter, max_iter_inner)
-        self._soft_ready = False
+        self._start_afresh()
+
+    def _start_afresh(self):
+        """New fallback QPs (proxsuite, warm-started from nothing), no fallback counted."""
+        self.fallback = dense_qp(2 * self.blocks, 2, *self._qp_settings)
+        self.soft = dense_qp(2 * self.blocks, 0, *self._qp_settings)
+        self._fallback_ready = self._soft_ready = False
         self.solved, self.status, self.fallbacks = True, 'solved', 0
 
     def problem(self, states, last_zmp, z_ref, half, tails):
@@ -183,10 +186,7 @@ class LipMpc:
                 states = [self.lip.step(states[axis], u[axis, 0]) for axis in range(2)]
                 last = u[:, 0].copy()
         self.active_set.restart()
-        self.fallback = dense_qp(2 * self.blocks, 2, self._eps, self._max_iter, self._max_iter_inner)
-        self.soft = dense_qp(2 * self.blocks, 0, self._eps, self._max_iter, self._max_iter_inner)
-        self._fallback_ready = self._soft_ready = False
-        self.solved, self.status, self.fallbacks = True, 'solved', 0
+        self._start_afresh()
 
     def zmp_sequence(self, u):
         """The cycle-grid ZMP (N, 2) of block values u (2, blocks)."""

@@ -35,7 +35,7 @@ from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.disturbance_observer import DisturbanceObserver
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
-                                           sampled_zmp_boxes_and_centres, straight_plan, straight_walk_references)
+                                           sampled_zmp_boxes_and_centres, straight_plan, warm_up_walks)
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
@@ -137,18 +137,10 @@ class WalkingModule(MotionModule):
         self.horizon = p.horizon
         self.mpc = LipMpc(self.lip, self.horizon, p.mpc_blocks, p.beta, max_iter=p.mpc_max_iter,
                           max_iter_inner=p.mpc_max_iter_inner)
-        self.mpc.warm_up(self._warm_up_walks())
+        self.mpc.warm_up(warm_up_walks(p, self.limits.foot_spacing, self.control_cycle, self.horizon, self.mpc.decay))
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
         self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
-
-    def _warm_up_walks(self):
-        """config ``mpc_warm_up``'s straight walks as LipMpc.warm_up reads them."""
-        for walk in self.p.mpc_warm_up:
-            plan, samples, half, tails = straight_walk_references(
-                replace(self.p, **walk), self.limits.foot_spacing, self.control_cycle, self.horizon, self.p.zmp_box,
-                self.mpc.decay)
-            yield int(plan.duration / self.control_cycle), samples, half, tails
 
     @property
     def t(self):

@@ -267,8 +267,11 @@ class Kinematics:
         frames = self._frames_of(q, q_key) if frames is None else frames
         total_moment = (self._mass_column * self.link_coms(frames)).sum(axis=0)
         sole_from_base = self.sole_from_base(q, support, frames)
-        torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
-        return torso_rotation @ (total_moment / self.total_mass) + torso_position, torso_rotation
+        return self._com_in_sole(total_moment, sole_from_base), sole_from_base[:3, :3]
+
+    def _com_in_sole(self, total_moment, sole_from_base):
+        """The whole-body CoM in a sole's frame, from the links' mass moment in the base frame."""
+        return sole_from_base[:3, :3] @ (total_moment / self.total_mass) + sole_from_base[:3, 3]
 
     def _compute_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'
@@ -301,7 +304,7 @@ class Kinematics:
         sole_from_base = self.sole_from_base(q, support, frames)
         jacobian = (sole_from_base[:3, :3] @ jac_base).reshape(12, 12)
         torso_rotation, torso_position = sole_from_base[:3, :3], sole_from_base[:3, 3]
-        com = torso_rotation @ (total_moment / self.total_mass) + torso_position
+        com = self._com_in_sole(total_moment, sole_from_base)
         return SupportTask(support=support, com=com, torso_rotation=torso_rotation, torso_position=torso_position,
                            swing_pose=sole_from_base @ swing_sole, jacobian=jacobian,
                            support_pose_in_base=support_pose)

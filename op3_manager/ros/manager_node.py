@@ -201,11 +201,11 @@ class ManagerNode:
         present = [c.dxls[n].present_position for n in names]
         velocity = [c.dxls[n].present_velocity for n in names]
         effort = [c.dxls[n].present_torque for n in names]
-        goal = [c.dxls[n].goal_position for n in names]  # (lists of 20: cheaper than asking who listens)
         pub = self.pub
         if listened(pub['present']):
             pub['present'].publish(conv.joint_state(stamp, names, present, velocity, effort, self.frame_id))
         if listened(pub['goal']):
+            goal = [c.dxls[n].goal_position for n in names]
             pub['goal'].publish(conv.joint_state(stamp, names, goal, frame_id=self.frame_id))
         if listened(pub['joint_states']):
             pub['joint_states'].publish(conv.joint_state(stamp, names, present, velocity, effort))
