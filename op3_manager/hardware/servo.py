@@ -92,18 +92,20 @@ class ServoBank:
         self._all_position_mode = bool(np.all(a['operating_mode'] == POSITION_MODE))
 
     def _refresh(self, i, item_name):
-        if item_name == 'torque_enable':
-            table = self.tables[i]
-            if table.get('torque_enable') and table.get('hardware_error_status'):
-                table.set('torque_enable', 0)  # the firmware keeps torque off until a reboot
-            self.integral[i] = 0.0
-            self.vel_integral[i] = 0.0
         self.refresh_item(item_name, i)
 
     def refresh_item(self, item_name, indices):
         """After a write of ``item_name`` to the servos ``indices`` (an index or an integer array):
-        the firmware's cache of it (and what is derived from it) from the tables. A torque_enable
-        write has its own side effects first (``_refresh``, the tables' listener)."""
+        the firmware's cache of it (and what is derived from it) from the tables. Torque enabled on
+        a servo with a hardware error stays off until a reboot, and a torque write clears the
+        integrators, as the firmware does."""
+        if item_name == 'torque_enable':
+            torque, errors = self.table_bank.column('torque_enable'), self.table_bank.column('hardware_error_status')
+            refused = np.atleast_1d(indices)[(np.atleast_1d(torque[indices]) != 0)
+                                             & (np.atleast_1d(errors[indices]) != 0)]
+            torque[refused] = 0
+            self.integral[indices] = 0.0
+            self.vel_integral[indices] = 0.0
         a = self._arrays
         if item_name not in a:
             return

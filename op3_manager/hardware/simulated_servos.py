@@ -84,8 +84,6 @@ class SimulatedServos:
         """One item of a sync-write packet for several joints ({joint: raw value}), taken as each
         servo's ``ControlTable.write`` takes it, with one refresh of the firmware's cache for all.
         Returns (joint, reason) for each write refused, in the packet's order."""
-        if item_name == 'torque_enable':  # a servo's own side effects (errors keep torque off): one by one
-            return self._write_each(item_name, values)
         try:
             item = self.table_bank.layout.item(item_name)
         except ControlTableError as exc:
@@ -125,9 +123,6 @@ class SimulatedServos:
         """WriteControlTable packets ({joint: bytes} from ``start_item``), as each table takes them.
         Returns (joint, reason) for each write refused."""
         return _each(values, lambda joint, data: self.tables[joint].write_bytes(start_item, data))
-
-    def _write_each(self, item_name, values):
-        return _each(values, lambda joint, value: self.tables[joint].write(item_name, value))
 
     def run_cycle(self, duration):
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""

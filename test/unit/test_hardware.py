@@ -93,11 +93,14 @@ def test_sync_write_is_each_servos_write(model):
     """A sync write to several servos takes and refuses exactly what each table's write does."""
     hw = rig(model)
     one_by_one = rig(model)
+    overload = 1 << 5
+    for servos in (hw.servos, one_by_one.servos):   # r_sho_roll in error: its torque stays off
+        servos.bank.set_error(model.joint_index['r_sho_roll'], overload)
     packets = [('goal_position', {'r_knee': 2100, 'l_knee': 10 ** 6, 'head_pan': -3}),
                ('position_p_gain', {'r_knee': 900, 'l_knee': 17000}),
                ('return_delay_time', {'r_el': 3}),                     # EEPROM, torque on: refused
                ('present_position', {'r_el': 3}),                      # read-only: refused
-               ('torque_enable', {'head_tilt': 0, 'head_pan': 1})]
+               ('torque_enable', {'head_tilt': 0, 'head_pan': 1, 'r_sho_roll': 1})]
     refused = []
     for item, values in packets:
         refused += [(joint, item, reason) for joint, reason in hw.servos.sync_write(item, values)]
@@ -108,6 +111,7 @@ def test_sync_write_is_each_servos_write(model):
                 refused.remove((joint, item, str(exc)))
     assert refused == []
     assert bytes(hw.servos.table_bank.memory) == bytes(one_by_one.servos.table_bank.memory)
+    assert hw.servos.tables['r_sho_roll'].get('torque_enable') == 0
     for name in ('goal_position', 'position_p_gain', 'torque_enable'):
         assert np.array_equal(hw.servos.bank.value(name), one_by_one.servos.bank.value(name))
     q = np.zeros(len(model.joint_names))
