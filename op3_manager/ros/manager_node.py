@@ -75,8 +75,9 @@ class ManagerNode:
         self.walking = (WalkingInterface(self, topics, *names) if all(n in self.controller.modules for n in names)
                         else None)
         self._next_diagnostics = float(self.ros_cfg['diagnostics_period'])
-        self._ini_pose_at = (float(self.manager_cfg.get('ini_pose_delay', 0.5))
-                             if self.manager_cfg.get('ini_pose_at_start') else None)
+        self._ini_pose = None         # (robot time, the joints' owners when it was scheduled)
+        if self.manager_cfg.get('ini_pose_at_start'):
+            self._schedule_ini_pose()
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
                     % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
                        list(self.controller.modules)))
@@ -274,17 +275,35 @@ class ManagerNode:
         walker = self.controller.modules.get(navigation['walker'])
         if walker is not None:
             walker.reset_odometry()
-        self._ini_pose_at = self.manager.now + float(self.manager_cfg.get('ini_pose_delay', 0.5))
-        self.truth.restart(self._ini_pose_at)   # the ground truth until then is the old pose's
+        self.truth.restart(self._schedule_ini_pose())   # the ground truth until then is the old pose's
+
+    def _schedule_ini_pose(self):
+        """The base module's ini_pose ``ini_pose_delay`` s of robot time from now (returned),
+        as ROBOTIS' op3_manager publishes it once after start."""
+        at = self.manager.now + float(self.manager_cfg.get('ini_pose_delay', 0.5))
+        self._ini_pose = (at, self.controller.ownership.planned())
+        return at
+
+    def _scheduled_ini_pose(self, owners_then):
+        """In the loop, when the scheduled ini_pose is due: the base module takes the joints,
+        unless a command gave them to a module since it was scheduled (a goal or a stand sent at
+        once after start or after a reset): that motion goes on, and the status says so."""
+        owners_now = self.controller.ownership.planned()
+        if owners_now != owners_then:
+            taken = sorted({owners_now[j] for j in owners_now if owners_now[j] != owners_then.get(j)})
+            self.report(STATUS_INFO, 'manager', 'ini_pose skipped: %s took the joints first'
+                        % ', '.join(taken))
+            return True, 'skipped'
+        return self._base_pose('ini_pose')
 
     def spin(self):
         self.wall_start = time.monotonic()
         while not rospy.is_shutdown():
             if self.duration > 0 and self.manager.now >= self.duration:
                 break
-            if self._ini_pose_at is not None and self.manager.now >= self._ini_pose_at:
-                self._ini_pose_at = None
-                self.command(lambda: self._base_pose('ini_pose'))
+            if self._ini_pose is not None and self.manager.now >= self._ini_pose[0]:
+                owners_then, self._ini_pose = self._ini_pose[1], None
+                self.command(lambda: self._scheduled_ini_pose(owners_then))
             self.manager.step(self.publish)
         self.finish()
 

@@ -10,6 +10,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import rospy
 
+from op3_manager import config
 from op3_manager.msg import StatusMsg
 from op3_manager.robot.kinematics import matrix_from_quaternion, yaw_of
 
@@ -74,6 +75,20 @@ class Collector:
         while self.count() < n and time.monotonic() < deadline and not rospy.is_shutdown():
             time.sleep(0.01)
         return self.count() >= n
+
+
+def start_up_seconds():
+    """Robot time (s) at which the manager's start-up ends: its ini_pose after
+    ``ini_pose_delay`` and the base module's move to it (config/manager.yaml)."""
+    manager = config.load_yaml('manager.yaml')['manager']
+    base = next(m for m in manager['motion_modules'] if m['name'] == 'base_module')
+    return float(manager['ini_pose_delay']) + float(base['params']['move_time'])
+
+
+def wait_for_robot_time(stamped, seconds, timeout):
+    """Wait (wall-clock ``timeout``) until a Collector of stamped messages holds one stamped at
+    or after ``seconds`` of robot time; True if it came."""
+    return stamped.wait_for(lambda m: m.header.stamp.to_sec() >= seconds, timeout) is not None
 
 
 def walk_under_way(client, goal, steps, timeout=200.0):

@@ -20,7 +20,8 @@ from std_msgs.msg import String
 
 from op3_manager import config
 from op3_manager.msg import Push, WalkToAction
-from op3_manager.ros.testing import Collector, run_rostest_case, stance, tilt_deg
+from op3_manager.ros.testing import (Collector, run_rostest_case, stance, start_up_seconds, tilt_deg,
+                                     wait_for_robot_time)
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 from op3_manager.tools.push import link_com
 from op3_manager.tools.walk_to import goal_message
@@ -49,6 +50,9 @@ class WalkingPush(unittest.TestCase):
         rospy.wait_for_service('/op3/sim/apply_body_wrench', 60.0)
         cls.push = rospy.ServiceProxy('/op3/sim/apply_body_wrench', ApplyBodyWrench)
         assert cls.soles.wait_count(10, 60.0)
+        # the goal after the start-up's init pose, on a robot at rest: the walk and the push then
+        # meet the same robot whenever the goal's message arrives
+        assert wait_for_robot_time(cls.soles, start_up_seconds() + 0.5, 60.0), 'the start-up did not end'
 
     def test_a_push_toward_the_swing_foot_is_survived_with_a_moved_footstep(self):
         walking = config.load_yaml('walking.yaml')['walking']
