@@ -15,7 +15,8 @@ from common import RESULTS_DIR, write_result
 from op3_manager.evaluation.push_recovery import PushCase, largest_survived
 
 OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedback of the walk off
-                         'step_adaptation': {'enabled': False}}}
+                         'step_adaptation': {'enabled': False},
+                         'slip_observer': {'enabled': False}}}      # and odometry from the leg chain alone
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5
 

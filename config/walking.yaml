@@ -68,6 +68,13 @@ walking:
     early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's
     early_touchdown_below_plan: 0.008  # height and this far below its plan has touched down early: it is held
     early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
+  slip_observer:             # modules/slip_observer.py: odometry follows a support sole sliding on the floor
+    enabled: true            # (the IMU's acceleration against the leg chain, while walking)
+    acc_noise: 0.05          # m/s^2 a cycle: the accelerometer and gravity leaking through its tilt
+    slip_speed: 0.05         # m/s: a sole's sliding speed (standard deviation)
+    slip_time: 0.1           # s: a slide ends this quickly
+    window: 0.8              # s after a push (a landing moved, a sole down early) in which a sole may slide
+    chain_noise: 0.002       # m: the leg chain's IMU-to-sole vector
   gyro_damping:              # modules/gyro_damping.py: leg goals offset against the torso's rotation (IMU)
     enabled: true
     gains: {hip_roll: 0.0175, knee: 0.0, ank_pitch: 0.045, ank_roll: 0.035}   # rad per rad/s (ROBOTIS': 0.05 x 0.35, 0.9, 0.7)

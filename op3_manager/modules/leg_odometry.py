@@ -6,7 +6,9 @@ simulation reset). The feet (``feet``: side -> 4x4 odom pose of each sole) are p
 landing through the measured leg chain from the support sole, whose yaw is re-read from the IMU
 (a support foot that turned on the floor); the torso's pose is the chain from the sole on the
 ground at its odom pose, with the IMU's orientation, its yaw relative to the IMU's yaw when odom
-was fixed. What it cannot see: a support foot sliding on the floor. Units: m, rad.
+was fixed. A support foot sliding on the floor, which the chain cannot see, is followed while a
+walk runs by the slip observer (slip_observer.py: the IMU's acceleration against the chain),
+when one is given. Units: m, rad.
 """
 import numpy as np
 
@@ -25,10 +27,12 @@ def footstep(side, pose):
 
 
 class LegOdometry:
-    def __init__(self, kinematics, imu_link):
-        """``kinematics``: robot/kinematics.Kinematics; ``imu_link``: the IMU's link name."""
+    def __init__(self, kinematics, imu_link, slip=None):
+        """``kinematics``: robot/kinematics.Kinematics; ``imu_link``: the IMU's link name;
+        ``slip``: a SlipObserver (None: the support sole is taken to be fixed)."""
         self.kin = kinematics
         self.imu_link = imu_link
+        self.slip = slip
         self.feet = None              # side -> 4x4 odom pose of each sole, as odometry has them
         self.last_q = None            # the last measured joints seen (rad, model order)
         self.last_yaw = None          # rad, odom: the torso's yaw from the last torso_pose (IMU)
@@ -121,3 +125,43 @@ class LegOdometry:
             self.feet[root] = pose_matrix(self.feet[root][:3, 3], root_yaw)
         self.feet[landed] = self.feet[root] @ flat(measured.swing_pose)
         self.last_step = (landed, float(measured.swing_pose[0, 3]))
+
+    def restart_slip(self):
+        """A walk starts from the feet odometry has now: the slip observer starts again."""
+        if self.slip is not None:
+            self.slip.side = None
+
+    def allow_slip(self):
+        """The walk saw a push: the support sole may slide for a while (slip_observer.py)."""
+        if self.slip is not None:
+            self.slip.allow()
+
+    def follow_support(self, q, imu_quaternion, specific_force, side):
+        """One cycle of a walk, sole ``side`` on the ground (the controller's root): the slip
+        observer's estimate of where the support sole is replaces its odom (x, y); when the
+        support passes to another sole while a slide is allowed (after a push), that sole is
+        placed from the IMU's estimate, otherwise where its landing put it. Needs the
+        IMU (its (x, y, z, w) and specific force, m/s^2 in imu_link axes) and its yaw fixed
+        against odom (the first torso_pose call); does nothing without them."""
+        if self.slip is None or imu_quaternion is None or specific_force is None or self._imu_yaw_offset is None:
+            return
+        frames = self.kin.frames(q)
+        imu_pose = self.kin.link_pose(q, self.imu_link, frames=frames)
+        odom_from_imu = yaw_matrix(-self._imu_yaw_offset) @ matrix_from_quaternion(imu_quaternion)
+        odom_from_body = odom_from_imu @ imu_pose[:3, :3].T
+
+        def imu_from_sole(s):
+            return (odom_from_body @ (imu_pose[:3, 3] - frames[self.kin.sole_index[s], :3, 3]))[:2]
+
+        slip = self.slip
+        if slip.side is None:
+            slip.start(side, self.feet[side][:2, 3], imu_from_sole(side))
+            return
+        acceleration = odom_from_imu @ np.asarray(specific_force, dtype=float)
+        self.feet[slip.side][:2, 3] = slip.step(acceleration[:2], imu_from_sole(slip.side))
+        if side == slip.side:
+            return
+        if slip.sliding():
+            self.feet[side][:2, 3] = slip.switch(side, imu_from_sole(side))
+        else:
+            slip.rebase(side, self.feet[side][:2, 3], imu_from_sole(side))

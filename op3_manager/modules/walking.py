@@ -39,6 +39,7 @@ from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tai
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
+from op3_manager.modules.slip_observer import SlipObserver
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.step_adaptation import MovedStep, landing_offset
@@ -128,11 +129,12 @@ class WalkingModule(MotionModule):
         super().initialize(control_cycle_ms, robot)
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
-        self.odom = LegOdometry(self.kin, robot.config['imu_link'])
+        p = self.p
+        slip = SlipObserver(p.slip_observer, self.control_cycle) if p.slip_observer.enabled else None
+        self.odom = LegOdometry(self.kin, robot.config['imu_link'], slip)
         self.ik = KinematicController(robot, self.kc_params, self.kin)
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
-        p = self.p
         self.lip = LipModel(p.lip_height, p.gravity, self.control_cycle)
         self.horizon = p.horizon
         self.mpc = LipMpc(self.lip, self.horizon, p.mpc_blocks, p.beta, max_iter=p.mpc_max_iter,
@@ -318,6 +320,7 @@ class WalkingModule(MotionModule):
         # 'measured', each landing as the measured leg chain reports it
         self.walk.feet = {'left': self.plan.left.pose(), 'right': self.plan.right.pose()}
         self.odom.feet = {side: pose.copy() for side, pose in self.walk.feet.items()}
+        self.odom.restart_slip()
         self.ik.reset(q_goal)
         com = (self.walk.feet['left'] @ np.append(self.kin.support_task(q_goal, 'left').com, 1.0))[:3]
         self.walk.lip_state = [np.array([com[0], 0.0]), np.array([com[1], 0.0])]
@@ -494,6 +497,7 @@ class WalkingModule(MotionModule):
         com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])
         phase = self.plan.phase_at(self.walk.t)
         root, other_pose, other_vel = self._feet_targets(phase, q)
+        self.odom.follow_support(q, _imu_quaternion(sensors), _specific_force(sensors), root.side)
         weight = 1.0
         if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
             span = other_pose[:2, 3] - root.position
@@ -580,6 +584,7 @@ class WalkingModule(MotionModule):
         if np.max(np.abs(offset - moved.offset)) < 1e-3:
             return
         self.walk.adapted[k] = replace(moved, offset=offset)
+        self.odom.allow_slip()
         planned = moved.planned
         self._move_step(k, replace(planned, x=planned.x + float(offset[0]), y=planned.y + float(offset[1])))
 
@@ -683,6 +688,7 @@ class WalkingModule(MotionModule):
         task = self.kin.support_task(self._commanded_q(q), phase.support.side)
         held = self.walk.feet[phase.support.side] @ task.swing_pose
         self.walk.early_touchdown[k] = held
+        self.odom.allow_slip()
         self._move_step(k, replace(self.plan.steps[k], x=float(held[0, 3]), y=float(held[1, 3]),
                                    yaw=float(yaw_of(held))))
         self.publish_status(STATUS_INFO, 'walking: step %d touched down early (at %.0f %% of its swing): held there'
@@ -709,6 +715,13 @@ class WalkingModule(MotionModule):
             self.publish_status(STATUS_INFO, 'walking: done, %d steps' % len(self.plan.steps))
             self.finished_plan = self.plan
             self.plan = None
+
+
+def _specific_force(sensors):
+    """The accelerometer's (x, y, z) specific force (m/s^2, imu_link axes), or None."""
+    if not sensors or 'acc_x' not in sensors:
+        return None
+    return [sensors['acc_x'], sensors['acc_y'], sensors['acc_z']]
 
 
 def _imu_quaternion(sensors):
