@@ -29,10 +29,13 @@ class StartUp(unittest.TestCase):
         cls.torso = Collector('/op3/ground_truth/torso_pose', PoseStamped)
         cls.modules = Collector('/robotis/present_joint_ctrl_modules', JointCtrlModule)
         cls.posture = rospy.Publisher('/robotis/posture/command', String, queue_size=1, latch=True)
+        # every connection made before the command: the status of its start is not latched
         deadline = time.monotonic() + 60.0
-        while cls.posture.get_num_connections() == 0 and time.monotonic() < deadline:
+        while time.monotonic() < deadline and not (cls.posture.get_num_connections() > 0 and
+                                                   cls.status.sub.get_num_connections() > 0 and cls.torso.count() > 0):
             time.sleep(0.01)
         assert cls.posture.get_num_connections() > 0, 'the manager does not read /robotis/posture/command'
+        assert cls.status.sub.get_num_connections() > 0, 'no connection to /robotis/status'
 
     def test_a_stand_before_the_start_up_pose_runs_to_its_end(self):
         delay = float(rospy.get_param('/op3_manager/manager/ini_pose_delay'))
