@@ -74,6 +74,7 @@ walking:
     slip_speed: 0.05         # m/s: a sole's sliding speed (standard deviation)
     slip_time: 0.1           # s: a slide ends this quickly
     window: 0.8              # s after a push (a landing moved, a sole down early) in which a sole may slide
+    tilt_trigger_deg: 4.0    # the torso (IMU) tilted this far is a push too (undisturbed walking: up to 2.8)
     chain_noise: 0.002       # m: the leg chain's IMU-to-sole vector
   gyro_damping:              # modules/gyro_damping.py: leg goals offset against the torso's rotation (IMU)
     enabled: true

@@ -154,6 +154,8 @@ class LegOdometry:
             return (odom_from_body @ (imu_pose[:3, 3] - frames[self.kin.sole_index[s], :3, 3]))[:2]
 
         slip = self.slip
+        if odom_from_body[2, 2] < slip.tilt_trigger:      # the torso tipped: a push
+            slip.allow()
         if slip.side is None:
             slip.start(side, self.feet[side][:2, 3], imu_from_sole(side))
             return

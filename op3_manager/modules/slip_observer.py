@@ -16,7 +16,8 @@ p, its velocity v, the support sole's position f and its sliding speed s:
   rest: a first-order process of time constant ``slip_time`` and standard deviation
   ``slip_speed``), so that a sole slides for a moment but does not drift with the torso. A sole
   slides only for ``window`` s after the walk saw a push (``allow``: the step adaptation moved a
-  landing, or a swing sole came down early); otherwise it is at rest, and the filter is leg
+  landing, a swing sole came down early, or the IMU tilted beyond ``tilt_trigger_deg``, which an
+  undisturbed walk stays under: 2.8 deg at most); otherwise it is at rest, and the filter is leg
   odometry with the IMU's velocity (the accelerometer and the chain agree to about 0.002 m/s^2
   on average while walking, which a sole free to slide at any time would integrate into drift);
 * measurement, each cycle: z = p - f, the IMU less the sole from the measured joints, in odom
@@ -43,6 +44,7 @@ class SlipObserverParams:
     slip_time: float       # s, time constant of a slide's end
     chain_noise: float     # m, standard deviation of the leg chain's IMU-to-sole vector
     window: float          # s after a push during which a sole may slide
+    tilt_trigger_deg: float  # a torso tilted this far (IMU) is a push too
 
 
 class SlipObserver:
@@ -59,6 +61,7 @@ class SlipObserver:
         self.slide_process = self.slip_var * (1.0 - decay * decay)
         self.window_cycles = int(round(float(params.window) / dt))
         self.open_cycles = 0       # cycles left in which a sole may slide
+        self.tilt_trigger = float(np.cos(np.radians(float(params.tilt_trigger_deg))))   # of the torso's z
         self.chain_var = float(params.chain_noise) ** 2
         self.measure = np.array([1.0, 0.0, -1.0, 0.0])     # z = p - f
         self.state = None          # (4, 2): rows p, v, f, s; columns x, y (odom)

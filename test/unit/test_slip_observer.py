@@ -10,7 +10,7 @@ from op3_manager.modules.slip_observer import SlipObserver, SlipObserverParams
 
 DT = 0.008
 PARAMS = SlipObserverParams(enabled=True, acc_noise=0.05, slip_speed=0.05, slip_time=0.1, chain_noise=0.002,
-                            window=0.8)
+                            window=0.8, tilt_trigger_deg=4.0)
 
 
 def _sway(t):
