@@ -22,7 +22,8 @@ begun; a zero command, or none for ``velocity_walking.timeout``, stops the walk;
 command during a walk to a goal replaces the goal's remaining steps).
 Odometry (``odometry``, leg_odometry.py): the torso's odom pose from the leg chain of the foot
 on the ground (at its odom pose as measured when it landed) and the IMU's orientation, its yaw
-taken relative to the IMU's yaw when odom was fixed.
+taken relative to the IMU's yaw when odom was fixed; each cycle of a walk the support sole's
+position from the slip observer (slip_observer.py), which lets it slide only after a push.
 """
 import math
 from dataclasses import dataclass, field, replace
