@@ -25,6 +25,7 @@ from tf2_msgs.msg import TFMessage
 from op3_manager import config as cfg
 from op3_manager.framework.manager import Manager
 from op3_manager.framework.module import STATUS_INFO
+from op3_manager.framework.ownership import NONE
 from op3_manager.hardware.factory import build_hardware, build_hardware_process, load_hardware_config
 from op3_manager.modules.navigator import Abort
 from op3_manager.msg import JointCtrlModule, StatusMsg, SyncWriteItem, WriteControlTable
@@ -289,10 +290,10 @@ class ManagerNode:
         unless a command gave them to a module since it was scheduled (a goal or a stand sent at
         once after start or after a reset): that motion goes on, and the status says so."""
         owners_now = self.controller.ownership.planned()
-        if owners_now != owners_then:
-            taken = sorted({owners_now[j] for j in owners_now if owners_now[j] != owners_then.get(j)})
-            self.report(STATUS_INFO, 'manager', 'ini_pose skipped: %s took the joints first'
-                        % ', '.join(taken))
+        taken = sorted({owner for joint, owner in owners_now.items()
+                        if owner != owners_then.get(joint) and owner != NONE})   # joints released do not count
+        if taken:
+            self.report(STATUS_INFO, 'manager', 'ini_pose skipped: %s took the joints first' % ', '.join(taken))
             return True, 'skipped'
         return self._base_pose('ini_pose')
 
