@@ -129,7 +129,7 @@ class LegOdometry:
     def restart_slip(self):
         """A walk starts from the feet odometry has now: the slip observer starts again."""
         if self.slip is not None:
-            self.slip.side = None
+            self.slip.restart()
 
     def allow_slip(self):
         """The walk saw a push: the support sole may slide for a while (slip_observer.py)."""
@@ -154,8 +154,7 @@ class LegOdometry:
             return (odom_from_body @ (imu_pose[:3, 3] - frames[self.kin.sole_index[s], :3, 3]))[:2]
 
         slip = self.slip
-        if odom_from_body[2, 2] < slip.tilt_trigger:      # the torso tipped: a push
-            slip.allow()
+        slip.watch_tilt(odom_from_body[2, 2])
         if slip.side is None:
             slip.start(side, self.feet[side][:2, 3], imu_from_sole(side))
             return

@@ -51,7 +51,7 @@ class SlipObserver:
     """The support sole's (x, y) in odom from the IMU's acceleration and the leg chain."""
 
     def __init__(self, params: SlipObserverParams, dt: float):
-        self.dt = dt = float(dt)
+        dt = float(dt)
         decay = float(np.exp(-dt / float(params.slip_time)))
         self.transition = np.array([[1.0, dt, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, dt],
                                     [0.0, 0.0, 0.0, decay]])
@@ -75,12 +75,18 @@ class SlipObserver:
     def start(self, side, sole_xy, imu_from_sole_xy):
         """A walk starts, the robot at rest: the sole ``side`` at ``sole_xy`` (odom, m), the IMU
         ``imu_from_sole_xy`` from it (the chain, odom axes)."""
-        sole = np.asarray(sole_xy, dtype=float)
-        self.state = np.array([sole + np.asarray(imu_from_sole_xy, dtype=float), np.zeros(2), sole, np.zeros(2)])
-        self.covariance = np.zeros((4, 4))
-        self.covariance[0, 0] = self.chain_var
-        self.side = side
+        self._place(side, sole_xy, imu_from_sole_xy, np.zeros(2), 0.0)
         self.open_cycles = 0
+
+    def restart(self):
+        """A new walk: the filter starts again (``start``) at its first cycle."""
+        self.side = None
+
+    def watch_tilt(self, torso_z_up):
+        """A push seen by the IMU: the vertical component of the torso's z axis (odom) below
+        that of ``tilt_trigger_deg`` opens the window."""
+        if torso_z_up < self.tilt_trigger:
+            self.allow()
 
     def step(self, acceleration_xy, imu_from_sole_xy):
         """One cycle: the horizontal acceleration (odom axes, m/s^2) and the chain's IMU less
@@ -123,14 +129,14 @@ class SlipObserver:
         """The support passes to the sole ``side`` at ``sole_xy`` (odom, m: where leg odometry
         placed it at its landing), the IMU ``imu_from_sole_xy`` from it: the positions start
         again from the chain, the velocity is kept."""
+        self._place(side, sole_xy, imu_from_sole_xy, self.state[1].copy(), self.covariance[1, 1])
+
+    def _place(self, side, sole_xy, imu_from_sole_xy, velocity, velocity_var):
+        """The sole ``side`` at ``sole_xy``, at rest; the IMU the chain's ``imu_from_sole_xy``
+        from it (to the chain's accuracy) with ``velocity`` (m/s, its variance ``velocity_var``)."""
         sole = np.asarray(sole_xy, dtype=float)
-        velocity, velocity_var = self.state[1].copy(), self.covariance[1, 1]
         self.state = np.array([sole + np.asarray(imu_from_sole_xy, dtype=float), velocity, sole, np.zeros(2)])
         self.covariance = np.zeros((4, 4))
         self.covariance[0, 0] = self.chain_var
         self.covariance[1, 1] = velocity_var
         self.side = side
-
-    def sole(self):
-        """The support sole's (x, y) estimate (odom, m)."""
-        return self.state[2].copy()

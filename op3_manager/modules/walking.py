@@ -40,9 +40,9 @@ from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tai
 from op3_manager.modules.gyro_damping import GyroDamping
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
 from op3_manager.modules.leg_odometry import LegOdometry
-from op3_manager.modules.slip_observer import SlipObserver
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
+from op3_manager.modules.slip_observer import SlipObserver
 from op3_manager.modules.step_adaptation import MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose

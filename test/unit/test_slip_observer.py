@@ -98,7 +98,7 @@ def test_outside_a_slide_a_new_support_sole_starts_from_its_landing():
         observer.step([0.0, 0.0], [0.01 + 0.1 * k * DT, -0.04])
     velocity = observer.state[1].copy()
     observer.rebase('right', [0.06, -0.045], [-0.02, 0.045])
-    assert observer.sole() == pytest.approx([0.06, -0.045])
+    assert observer.state[2] == pytest.approx([0.06, -0.045])
     assert observer.state[0] == pytest.approx([0.04, 0.0])
     assert observer.state[1] == pytest.approx(velocity)
     assert not observer.sliding()
