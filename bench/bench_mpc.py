@@ -4,7 +4,9 @@ not settle), and on the same problems proxsuite (dense, warm-started, both axes 
 PIQP; and, for the record, the unblocked problem (100 ZMP samples per axis, proxsuite per axis) the
 walking module solved before. The walking module's MPC first solves its start-up walks
 (``mpc_warm_up``, other walks than this one): the seed's walk is timed after them (the figures
-judged), and cold, every working set met for the first time. Targets: both axes p50 <= 60 us,
+judged), and cold, every working set met for the first time. The MPC's references of the walk
+(lip_mpc.BlockedReferences) are made once, as the walking module makes them with its plan, and
+timed apart (``references_per_plan_us``). Targets: both axes p50 <= 60 us,
 p99 <= 150 us, >= 4x faster than OSQP on the same problems (p50 over p50)."""
 import math
 import time
@@ -45,20 +47,36 @@ def run_walking_mpc(walk, passes=2, warm_up=False):
         t0 = time.perf_counter()
         mpc.warm_up(warm_up_walks(WalkingParams.from_config(walk), FOOT_SPACING, DELTA, n, math.exp(-lip.eta * DELTA)))
         mpc.warm_up_seconds = time.perf_counter() - t0
-    times, recorded = [], []
+    times, solved = [], []
+    references = mpc.references(samples, half, tails)    # as the walking module samples its plan
     for walk_pass in range(passes):
         states, last, pass_times = [np.zeros(2), np.zeros(2)], np.zeros(2), []
         for k in range(int(plan.duration / DELTA)):
-            refs, box, tail = samples[k:k + n], half[k:k + n], tails[k + n]
             t0 = time.perf_counter()
-            u = mpc.solve(states, last, refs, box, tail)
+            u = mpc.solve_at(references, k, states, last)
             pass_times.append(time.perf_counter() - t0)
             if walk_pass == 0:
-                recorded.append(mpc.problem(states, last, refs, box, tail) + (u.copy(),))
+                solved.append((k, states, last, u.copy()))
             states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
             last = u[:, 0].copy()
         times.append(pass_times)
+    # the same problems for the other solvers, made after the timed passes (not between their solves)
+    recorded = [mpc.problem(states, last, samples[k:k + n], half[k:k + n], tails[k + n]) + (u,)
+                for k, states, last, u in solved]
     return times, recorded, mpc
+
+
+def references_seconds(walk, repeats=50):
+    """What the walking module pays once per plan (and per re-plan) for the MPC's references of
+    the seed's walk (lip_mpc.BlockedReferences), s."""
+    plan, lip, n, samples, half, tails = walk_data(walk)
+    mpc = LipMpc(lip, n, walk['mpc_blocks'], walk['beta'])
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        mpc.references(samples, half, tails)
+    seconds = (time.perf_counter() - t0) / repeats
+    mpc.close()
+    return seconds, len(samples)
 
 
 def joint(mpc):
@@ -156,6 +174,7 @@ def main():
     (first, second), recorded, mpc = run_walking_mpc(walk)
     (warmed,), warmed_recorded, warmed_mpc = run_walking_mpc(walk, passes=1, warm_up=True)
     warmed_mpc.close()
+    plan_seconds, plan_cycles = references_seconds(walk)
     same = all(np.array_equal(a[-1], b[-1]) for a, b in zip(recorded, warmed_recorded))
     prox_times, prox_diff = run_proxsuite(recorded, mpc)
     osqp_times, osqp_diff = run_osqp(recorded, mpc)
@@ -166,6 +185,7 @@ def main():
         'horizon_cycles': walk['horizon'], 'zmp_blocks_per_axis': mpc.blocks, 'cycles': len(first),
         'both_axes_first_walk_after_warm_up': ours,
         'warm_up_ms': 1e3 * warmed_mpc.warm_up_seconds,
+        'references_per_plan_us': 1e6 * plan_seconds, 'references_plan_cycles': plan_cycles,
         'warmed_solutions_the_same_to_the_bit': same,
         'both_axes_first_walk_cold': percentiles_us(first),
         'both_axes_same_walk_again': percentiles_us(second),

@@ -18,7 +18,9 @@ component x_u = x + x'/eta at the end of the horizon,
 its row summed over each block. The two axes share H and A (box_qp.BoxEqualityQp solves them
 together, exactly, by a primal-dual active set); a problem it does not settle goes to proxsuite
 (warm-started, bounded iterations), and a state the box cannot capture (proxsuite: not solved) to
-the box QP with the stability equality as a penalty, reported unsolved.
+the box QP with the stability equality as a penalty, reported unsolved. A walk's references
+are made once per plan (``references``: the blocks' sums and boxes of every start cycle as one
+table, BlockedReferences), so that a cycle's problem is one gather and the state's two terms.
 Units: metres, seconds.
 """
 import numpy as np
@@ -76,7 +78,8 @@ def horizon_blocks(horizon, sizes):
 
 class LipMpc:
     """The IS-MPC of both axes with a blocked ZMP. ``solve(states, last_zmp, z_ref, half, tails)``
-    returns the block values u (2, blocks) (x then y; u[:, 0] is the ZMP of the coming cycle)."""
+    (or ``solve_at(references, k, states, last_zmp)``) returns the block values u (2, blocks) (x
+    then y; u[:, 0] is the ZMP of the coming cycle)."""
 
     def __init__(self, lip, horizon, block_sizes, beta, max_iter=200, max_iter_inner=50, solver_eps=1e-9):
         self.lip = lip
@@ -114,32 +117,55 @@ class LipMpc:
         self._fallback_ready = self._soft_ready = False
         self.solved, self.status, self.fallbacks = True, 'solved', 0
 
+    def references(self, samples, half, tails):
+        """A sampled plan (box centres and half sizes (K, 2) on the cycle grid from its first
+        cycle, tails (K, 2)) as ``solve_at`` reads it (BlockedReferences)."""
+        return BlockedReferences(self, samples, half, tails)
+
+    def _finish(self, data, states, last_zmp, tails):
+        """Adds to a start cycle's packed data (2, 3 blocks + 1) what depends on the state: the
+        last ZMP's rate term and the stability row's right-hand side."""
+        rate, nb, eta, decay_n = 2.0 * self.beta, self.blocks, self.lip.eta, self.decay_n
+        for axis in range(2):   # scalars: two values an axis cost less than array operations
+            state = states[axis]
+            data[axis, 0] -= rate * last_zmp[axis]
+            data[axis, nb] = (state[0] + state[1] / eta) - decay_n * tails[axis]
+        return data
+
     def problem(self, states, last_zmp, z_ref, half, tails):
         """The blocked QP's data, per axis (rows x, y): g (2, blocks), b (2, 1), box (lo, hi)
         (2, blocks). ``z_ref``, ``half`` (N, 2): the cycles' box centres and half sizes;
         ``states``: (x, xdot) per axis; ``tails`` (2,): the anticipative tails at N."""
-        g = np.add.reduceat(z_ref, self.starts, axis=0).T * -2.0
-        g[:, 0] -= 2.0 * self.beta * np.asarray(last_zmp, dtype=float)
-        lo = np.maximum.reduceat(z_ref - half, self.starts, axis=0).T
-        hi = np.minimum.reduceat(z_ref + half, self.starts, axis=0).T
-        if (lo > hi).any():   # the reference leaves a block's first boxes before it ends: the span between
-            lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-        return g, self._stability_rhs(states, tails)[:, None], lo, hi
+        nb = self.blocks
+        data, _ = BlockedReferences(self, z_ref, half, None).data(0)
+        data = self._finish(data, states, last_zmp, tails)
+        return data[:, :nb], data[:, nb:nb + 1], data[:, nb + 1:2 * nb + 1], data[:, 2 * nb + 1:]
 
     def _stability_rhs(self, states, tails):
         """Per axis, the stability row's right-hand side x_u(0) - decay^N tail (2,)."""
         return np.array([self.lip.divergent(states[axis]) - self.decay_n * tails[axis] for axis in range(2)])
 
     def solve(self, states, last_zmp, z_ref, half, tails):
-        g, b, lo, hi = self.problem(states, last_zmp, z_ref, half, tails)
-        u = self.active_set.solve(g, b, lo, hi)
+        """The block values u (2, blocks) of the problem at ``z_ref``, ``half`` (N, 2) (for a
+        whole walk, ``references`` once and ``solve_at`` each cycle cost less)."""
+        data, scaled = BlockedReferences(self, z_ref, half, None).data(0)
+        return self._solve_packed(self._finish(data, states, last_zmp, tails), scaled)
+
+    def solve_at(self, references, k, states, last_zmp):
+        """``solve`` at start cycle ``k`` of ``references`` (BlockedReferences)."""
+        data, scaled = references.data(k)
+        return self._solve_packed(self._finish(data, states, last_zmp, references.tails[k + self.n]), scaled)
+
+    def _solve_packed(self, data, scaled=None):
+        u = self.active_set.solve_packed(data, scaled)
         if u is None:   # once more from no bound held (a warm start far from this problem can cycle)
-            u = self.active_set.solve(g, b, lo, hi)
+            u = self.active_set.solve_packed(data, scaled)
         if u is not None:
             self.solved, self.status = True, 'solved'
             return u
         self.fallbacks += 1
         nb = self.blocks
+        g, b, lo, hi = data[:, :nb], data[:, nb:nb + 1], data[:, nb + 1:2 * nb + 1], data[:, 2 * nb + 1:]
         if not self._fallback_ready:
             hessian = np.kron(np.eye(2), self.hessian)
             equality = np.kron(np.eye(2), self.stability_row[None, :])
@@ -178,11 +204,11 @@ class LipMpc:
         kept: the active set's map of a working set depends on that set alone (box_qp.py), so a
         walk afterwards gets the same solutions, to the bit, without computing those maps then.
         Then the solver starts afresh: no bound held, new fallback QPs, no fallback counted."""
-        n = self.n
         for cycles, samples, half, tails in walks:
             states, last = [np.zeros(2), np.zeros(2)], np.zeros(2)
+            references = self.references(samples, half, tails)
             for k in range(cycles):
-                u = self.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])
+                u = self.solve_at(references, k, states, last)
                 states = [self.lip.step(states[axis], u[axis, 0]) for axis in range(2)]
                 last = u[:, 0].copy()
         self.active_set.restart()
@@ -201,6 +227,62 @@ class LipMpc:
         ends is reported as a leak by its bindings."""
         self.fallback = self.soft = None
         self._fallback_ready = self._soft_ready = False
+
+
+class BlockedReferences:
+    """A sampled plan's ZMP references as the MPC reads them each cycle: the box centres and half
+    sizes (K, 2) on the cycle grid, the anticipative tails (K, 2), and a table from which one
+    gather gives any start cycle's blocked QP data.
+
+    For every cycle p and every block size L of the horizon, the table holds the window of the
+    L cycles from p: -2 x the sum of their centres (numpy's reduceat order: the first cycle + the
+    rest summed in order, so that every bit is as block by block), the intersection of their
+    boxes (lo, hi; the reference leaving a block's first boxes before it ends: the span between)
+    and both bounds times the active set's penalty. A block of size L starting s cycles into the
+    horizon of start cycle k is the window (L, k + s). Made once per plan (about 30-60 us for
+    a plan of 200-2500 cycles); per cycle, one gather of 2 x (3 blocks + 1 + 2 blocks) values.
+    Frame: the MPC's (odom); units: m."""
+
+    QUANTITIES = 5          # the sum term of g, lo, hi, penalty x lo, penalty x hi
+
+    def __init__(self, mpc, samples, half, tails):
+        self.samples, self.half, self.tails = samples, half, tails
+        sizes = np.asarray(mpc.sizes)
+        longest, span, nb = int(sizes.max()), len(samples), mpc.blocks
+        table = np.zeros((2, self.QUANTITIES, longest, span))
+        sums, lo, hi = table[:, 0], table[:, 1], table[:, 2]       # (2, longest, span) each
+        centres = samples.T
+        sums[:, 0] = centres
+        np.subtract(centres, half.T, out=lo[:, 0])
+        np.add(centres, half.T, out=hi[:, 0])
+        rest = None
+        for size in range(2, longest + 1):
+            starts, later = span - size + 1, slice(size - 1, span)
+            rest = centres[:, later] if rest is None else rest[:, :starts] + centres[:, later]
+            np.add(centres[:, :starts], rest, out=sums[:, size - 1, :starts])
+            np.maximum(lo[:, size - 2, :starts], lo[:, 0, later], out=lo[:, size - 1, :starts])
+            np.minimum(hi[:, size - 2, :starts], hi[:, 0, later], out=hi[:, size - 1, :starts])
+        sums *= -2.0
+        low, high = np.minimum(lo, hi), np.maximum(lo, hi)
+        lo[:], hi[:] = low, high
+        np.multiply(lo, mpc.active_set.penalty, out=table[:, 3])
+        np.multiply(hi, mpc.active_set.penalty, out=table[:, 4])
+        self._table = table.ravel()
+        # the packed row of start cycle 0: per axis (g, b, lo, hi, penalty lo, penalty hi), b a
+        # placeholder (its value is the state's); start cycle k is k further in the table
+        window = (sizes - 1) * span + np.asarray(mpc.starts)
+        quantity = longest * span
+        axis = (np.arange(2) * self.QUANTITIES * quantity)[:, None]
+        row = np.concatenate([window, [0], quantity + window, 2 * quantity + window,
+                              3 * quantity + window, 4 * quantity + window])
+        self._index = axis + row[None, :]
+        self.width = 3 * nb + 1
+
+    def data(self, k):
+        """Start cycle k's packed data (2, 3 blocks + 1) and its bounds times the penalty
+        (2, 2 blocks), two views of one fresh array."""
+        row = np.take(self._table, self._index + k)
+        return row[:, :self.width], row[:, self.width:]
 
 
 def anticipative_tail(z_ref_beyond, decay):

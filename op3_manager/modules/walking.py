@@ -88,9 +88,7 @@ class WalkState:
     touchdown: tuple = None         # (the double support, the landed sole's pose) once it began
     done_at: float = None           # s: when the plan's time ran out (the settle before done)
     sample_base: int = 0            # the cycle of the first ZMP sample kept
-    zmp_samples: np.ndarray = None  # the plan's ZMP box centres from sample_base on
-    zmp_half: np.ndarray = None     # and half sizes
-    zmp_tails: np.ndarray = None    # and anticipative tails
+    zmp_references: object = None   # lip_mpc.BlockedReferences: the plan's ZMP boxes and tails from sample_base on
     replanned_phase: int = None     # walks by velocity: the phase whose first cycle last re-planned
     plan_velocity: object = None    # the VelocityCommand the steps not yet begun were made from
     heading_goal: float = None      # rad, the heading held while no turn is commanded
@@ -367,9 +365,8 @@ class WalkingModule(MotionModule):
         """The plan's ZMP references on the MPC's sample grid from cycle ``start`` on, and their
         anticipative tails."""
         self.walk.sample_base = int(start)
-        self.walk.zmp_samples, self.walk.zmp_half = sampled_zmp_boxes_and_centres(
-            self.plan, self.control_cycle, self.horizon + 1, self.box, start)
-        self.walk.zmp_tails = discounted_tails(self.walk.zmp_samples, self.mpc.decay)
+        samples, half = sampled_zmp_boxes_and_centres(self.plan, self.control_cycle, self.horizon + 1, self.box, start)
+        self.walk.zmp_references = self.mpc.references(samples, half, discounted_tails(samples, self.mpc.decay))
 
     # ----------------------------------------------------------------- walking by velocity
     def _velocity_plan(self, left, right, command):
@@ -455,10 +452,9 @@ class WalkingModule(MotionModule):
 
     def _mpc(self):
         n = self.horizon
-        k = min(self.walk.cycle - self.walk.sample_base, len(self.walk.zmp_samples) - n - 1)
-        refs = self.walk.zmp_samples[k:k + n]
-        half = self.walk.zmp_half[k:k + n]
-        u = self.mpc.solve(self.walk.lip_state, self.walk.last_zmp, refs, half, self.walk.zmp_tails[k + n])
+        references = self.walk.zmp_references
+        k = min(self.walk.cycle - self.walk.sample_base, len(references.samples) - n - 1)
+        u = self.mpc.solve_at(references, k, self.walk.lip_state, self.walk.last_zmp)
         zmp0 = u[:, 0].copy()
         for axis in range(2):
             self.walk.lip_state[axis] = self.lip.step(self.walk.lip_state[axis], zmp0[axis])
@@ -468,7 +464,7 @@ class WalkingModule(MotionModule):
                 self.publish_status(STATUS_WARN, 'walking: the MPC is not solved (%s), %d times so far'
                                     % (self.mpc.status, self.walk.unsolved))
         self.walk.last_zmp = zmp0
-        return zmp0, refs[0]
+        return zmp0, references.samples[k]
 
     def process(self, dxls, sensors):
         if self._start_requested:

@@ -115,6 +115,37 @@ def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(
     assert abs(states[0][0] - 0.36) < 0.01 and abs(states[1][0]) < 0.05  # the CoM ends over the final feet
 
 
+def test_the_references_table_gives_every_start_cycles_blocks_to_the_bit(plan, lip):
+    """BlockedReferences against the blocks computed one problem at a time (numpy's reduceat):
+    the same g, boxes and scaled boxes, every bit, at every start cycle of a walk that turns
+    (rotated boxes); and solve_at along the walk gives solve's ZMP to the bit."""
+    mpc = make_mpc(lip)
+    n, nb = WALK['horizon'], mpc.blocks
+    samples, half = sampled_zmp_boxes_and_centres(plan, DELTA, n + 1, np.asarray(WALK['zmp_box']))
+    half = half * (1.0 + 0.2 * np.sin(np.arange(len(half)) * 0.05))[:, None]   # boxes that change size
+    tails = discounted_tails(samples, mpc.decay)
+    references = mpc.references(samples, half, tails)
+    for k in range(0, len(samples) - n, 7):
+        z, h = samples[k:k + n], half[k:k + n]
+        g = np.add.reduceat(z, mpc.starts, axis=0).T * -2.0
+        lo = np.maximum.reduceat(z - h, mpc.starts, axis=0).T
+        hi = np.minimum.reduceat(z + h, mpc.starts, axis=0).T
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        data, scaled = references.data(k)
+        assert np.array_equal(data[:, :nb], g) and np.array_equal(data[:, nb + 1:2 * nb + 1], lo), k
+        assert np.array_equal(data[:, 2 * nb + 1:], hi), k
+        c = mpc.active_set.penalty
+        assert np.array_equal(scaled, np.hstack([c * lo, c * hi])), k
+    one, other = make_mpc(lip), make_mpc(lip)
+    states, last = [np.zeros(2), np.zeros(2)], np.zeros(2)
+    references = one.references(samples, half, tails)
+    for k in range(int(plan.duration / DELTA)):
+        u = one.solve_at(references, k, states, last)
+        assert np.array_equal(u[:, 0], other.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])[:, 0]), k
+        states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
+        last = u[:, 0].copy()
+
+
 def test_an_uncapturable_state_is_reported_within_the_iteration_bound(plan, lip):
     mpc = make_mpc(lip)
     refs, half, tails = next(walk_problems(plan, lip))
