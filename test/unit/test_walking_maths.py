@@ -141,7 +141,8 @@ def test_the_references_table_gives_every_start_cycles_blocks_to_the_bit(plan, l
     references = one.references(samples, half, tails)
     for k in range(int(plan.duration / DELTA)):
         u = one.solve_at(references, k, states, last)
-        assert np.array_equal(u[:, 0], other.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])[:, 0]), k
+        alone = other.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])
+        assert np.array_equal(u[:, 0], alone[:, 0]), k
         states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
         last = u[:, 0].copy()
 
