@@ -1,12 +1,14 @@
 """What the simulator knows and the robot does not: one cycle's ground truth, world frame.
 
 The judge (evaluation/) and the node's ground-truth topics read it; the controller never does.
-The world takes a ``TruthSample`` (PyBullet's figures as plain floats and tuples: what the
-hardware process sends, cheap to pickle) and ``TruthModel`` turns it into a ``GroundTruth``
-wherever it is read; in the hardware process's set-up that is the manager's side, off the
-simulation's critical path. Units: m, s, N, rad.
+The world takes a ``TruthSample`` (PyBullet's figures as plain floats and tuples; the hardware
+process sends it packed, ``pack_truth_sample``) and ``TruthModel`` turns it into a
+``GroundTruth`` wherever it is read; in the hardware process's set-up that is the manager's
+side, off the simulation's critical path. Units: m, s, N, rad.
 """
+from array import array
 from dataclasses import dataclass
+from itertools import chain
 from typing import Dict, Optional, Tuple
 
 import numpy as np
@@ -49,6 +51,40 @@ class TruthSample:
     contacts: tuple                   # the last substep's robot-ground contacts
     cycle_pressure: Optional[tuple]   # (sum fz N, sum fz x, sum fz y N.m) over the last cycle's substeps
     cycle_foot_force: dict            # side -> mean normal force (N) over the last cycle's substeps
+
+
+CONTACT_ROW = 15      # floats of a TruthSample contact's row
+
+
+def pack_truth_sample(sample):
+    """A TruthSample as one buffer of float64 and what is not a float (the contacts' link names,
+    the links' count, whether the cycle had any pressure, the feet's mean forces): what the
+    hardware process sends, a fraction of the pickling of its tuples. ``unpack_truth_sample``
+    gives the same values back, to the bit."""
+    (base_position, base_rotation), (linear, angular) = sample.base, sample.base_twist
+    left, right = sample.soles['left'], sample.soles['right']
+    floats = array('d', chain((sample.time,), base_position, base_rotation, linear, angular,
+                              chain.from_iterable(sample.link_coms), left[0], left[1], right[0], right[1],
+                              chain.from_iterable(row for _, row in sample.contacts), sample.cycle_pressure or ()))
+    return (floats.tobytes(), tuple(name for name, _ in sample.contacts), len(sample.link_coms),
+            sample.cycle_pressure is not None, sample.cycle_foot_force)
+
+
+def unpack_truth_sample(packed):
+    """The TruthSample of ``pack_truth_sample``'s output (its floats as Python floats)."""
+    buffer, names, links, pressure, foot_force = packed
+    v = array('d', buffer).tolist()
+    i = 1 + 12 + 6
+    coms = tuple(tuple(v[k:k + 3]) for k in range(i, i + 3 * links, 3))
+    i += 3 * links
+    soles = {}
+    for side in ('left', 'right'):
+        soles[side] = (tuple(v[i:i + 3]), tuple(v[i + 3:i + 12]))
+        i += 12
+    contacts = tuple((name, tuple(v[i + CONTACT_ROW * k:i + CONTACT_ROW * (k + 1)])) for k, name in enumerate(names))
+    i += CONTACT_ROW * len(names)
+    return TruthSample(v[0], (tuple(v[1:4]), tuple(v[4:13])), (tuple(v[13:16]), tuple(v[16:19])), coms, soles,
+                       contacts, v[i:i + 3] if pressure else None, foot_force)
 
 
 def frame_matrix(frame):

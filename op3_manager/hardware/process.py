@@ -17,16 +17,21 @@ synchronous requests. Inputs and outputs are plain Python data, pickled over a p
 """
 import multiprocessing as mp
 import time
+
+import numpy as np
 from multiprocessing.reduction import ForkingPickler
 
 from op3_manager.hardware.bus import BulkRead, BusStats
-from op3_manager.hardware.ground_truth import GroundTruth
+from op3_manager.hardware.ground_truth import GroundTruth, pack_truth_sample, unpack_truth_sample
 from op3_manager.hardware.interface import HardwareInterface, SimulatedWorld
 from op3_manager.hardware.local import build_hardware
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
 from op3_manager.hardware.simulated_servos import load_device
 from op3_manager.hardware.units import Units
 
+
+IMU_KEYS = ('orientation', 'gyro', 'acc')   # the IMU's readings, in the order the replies carry them
+MANAGER_SLOWER = 1e-4   # s: a request waited for longer than this came from the slower side
 
 # the world calls a request may name (hardware/interface.py's SimulatedWorld, less the replies' own)
 WORLD_CALLS = ('reset', 'apply_body_wrench', 'push', 'wrench_in_world', 'base_com_in_link', 'torso_pose')
@@ -47,10 +52,14 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
     def reply():
         read = bus.bulk_read()
         errors, bus.write_errors = list(bus.write_errors), []
+        imu = world.imu()
         return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
-                'imu': world.imu(),
-                'truth': world.truth_sample(),   # a GroundTruth when there is time for it (below)
+                'imu': tuple(imu[key].tolist() for key in IMU_KEYS),   # lists pickle faster than arrays
+                'truth': world.truth_sample(),   # packed when sent; a GroundTruth when there is time (below)
                 'physics': world.cycle_physics_seconds}
+
+    def message(out):
+        return ForkingPickler.dumps(('cycle', dict(out, truth=pack_truth_sample(out['truth']))))
 
     def simulate(period):
         """One cycle and its reply, with the seconds this process spent on them."""
@@ -61,29 +70,33 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         return out
 
     def prepared(out):
-        """The reply's message, made while the manager has not asked for it yet: the GroundTruth
-        is then made here, and the message pickled, off the manager's path. When the request is
-        already waiting (the simulation is the slower side) the TruthSample goes as it is and the
-        manager makes the GroundTruth (ProcessWorld.ground_truth): the same values either way."""
-        if conn.poll():
-            return None
+        """The reply's message made before the manager asks for it, when the manager is the
+        slower side (its last request came after this process had waited for it more than
+        ``MANAGER_SLOWER`` s): the GroundTruth is then made here, and the message pickled, off
+        the manager's path. Else (the simulation is the slower side) the TruthSample goes packed
+        and the manager makes the GroundTruth (ProcessWorld.ground_truth): the same values either
+        way. The last wait decides, not a poll of the pipe: a poll costs 20 us here, once the
+        simulation has evicted it from the caches."""
         out['truth'] = world.truth_model.truth(out['truth'])
         return ForkingPickler.dumps(('cycle', out))
 
-    conn.send(('ready', dict(reply(), truth_model=world.truth_model)))
+    conn.send(('ready', dict(reply(), truth=pack_truth_sample(world.truth_sample()), truth_model=world.truth_model)))
     ahead = None  # the reply of the cycle simulated before its request arrived
     ahead_message = None  # and its message, if it was made before the request came
+    manager_slower = False
     while True:
+        waiting = time.perf_counter()
         kind, payload = conn.recv()
         if kind == 'cycle':
+            manager_slower = time.perf_counter() - waiting > MANAGER_SLOWER
             writes, period = payload
             if ahead is None:  # the first cycle: it runs with no writes
                 ahead = simulate(period)
-            conn.send_bytes(ahead_message or ForkingPickler.dumps(('cycle', ahead)))
+            conn.send_bytes(ahead_message or message(ahead))
             for method, args in writes:  # this cycle's writes, delivered at the start of the next
                 getattr(bus, method)(*args)
             ahead = simulate(period)
-            ahead_message = prepared(ahead)
+            ahead_message = prepared(ahead) if manager_slower else None
         elif kind == 'call':
             name, args, kwargs = payload
             try:
@@ -133,20 +146,25 @@ class ProcessWorld(SimulatedWorld):
     def __init__(self, owner, truth_model):
         self._owner = owner
         self._truth_model = truth_model
-        self._truth = (None, None)   # (the TruthSample, its GroundTruth) last made
+        self._truth = (None, None)   # (the packed TruthSample, its GroundTruth) last made
+        self._imu = (None, None)     # (the IMU's readings as sent, as arrays) last made
 
     def imu(self):
-        return self._owner.latest()['imu']
+        """The IMU's readings of the last reply ({orientation, gyro, acc}: arrays, made once a reply)."""
+        readings = self._owner.latest()['imu']
+        if self._imu[0] is not readings:
+            self._imu = (readings, {key: np.array(values) for key, values in zip(IMU_KEYS, readings)})
+        return self._imu[1]
 
     def ground_truth(self):
         """The ground truth of the last finished cycle (the state at this cycle's start, the
         instant the bulk read sampled); never waits for the cycle in flight. Made here from the
-        process's TruthSample, once per cycle."""
+        process's packed TruthSample, once per cycle."""
         sample = self._owner.finished()['truth']
         if isinstance(sample, GroundTruth):   # made in the process, while it waited for the manager
             return sample
         if self._truth[0] is not sample:
-            self._truth = (sample, self._truth_model.truth(sample))
+            self._truth = (sample, self._truth_model.truth(unpack_truth_sample(sample)))
         return self._truth[1]
 
     def reset(self, q):

@@ -319,31 +319,78 @@ def test_support_polygon_geometry():
     assert signed_distance(both, [0.0, -0.15]) < 0  # between the feet: inside the hull
 
 
+def assert_same_truth(a, b, where):
+    """Two GroundTruths equal in every value, to the bit."""
+    for name in ('time', 'torso_pose', 'zmp', 'zmp_last_substep', 'non_sole_contacts', 'normal_force', 'com'):
+        x, y = getattr(a, name), getattr(b, name)
+        assert (x is None and y is None) or np.array_equal(x, y), '%s: %s' % (where, name)
+    for part in (0, 1):
+        assert np.array_equal(a.torso_twist[part], b.torso_twist[part]), where
+    for side in ('left', 'right'):
+        assert np.array_equal(a.sole_poses[side], b.sole_poses[side]), where
+        fa, fb = a.feet[side], b.feet[side]
+        assert np.array_equal(fa.force, fb.force) and fa.normal_force == fb.normal_force, where
+        assert (fa.cop is None and fb.cop is None) or np.array_equal(fa.cop, fb.cop), where
+        assert fa.cycle_normal_force == fb.cycle_normal_force, where
+
+
+def test_a_packed_truth_sample_gives_the_same_values_back(model):
+    """What the hardware process sends (ground_truth.pack_truth_sample): every value back, as
+    Python floats, and the same GroundTruth to the bit; standing (contacts) and before any
+    cycle (no pressure summed yet)."""
+    from op3_manager.hardware.ground_truth import pack_truth_sample, unpack_truth_sample
+    hw = build_hardware(model, load_hardware_config())
+    try:
+        samples = [hw.world.truth_sample()]
+        run(hw, 0.3)
+        samples.append(hw.world.truth_sample())
+        assert samples[1].contacts and samples[1].cycle_pressure is not None and samples[0].cycle_pressure is None
+        for sample in samples:
+            back = unpack_truth_sample(pack_truth_sample(sample))
+            for name in ('time', 'base', 'base_twist', 'link_coms', 'soles', 'contacts', 'cycle_pressure',
+                         'cycle_foot_force'):
+                assert getattr(back, name) == getattr(sample, name) or (
+                    name == 'cycle_pressure' and list(getattr(back, name)) == list(getattr(sample, name))), name
+            assert type(back.time) is float and all(type(v) is float for v in back.link_coms[0])
+            model_ = hw.world.truth_model
+            assert_same_truth(model_.truth(sample), model_.truth(back), 'packed')
+    finally:
+        hw.close()
+
+
 def test_hardware_process_reads_what_the_hardware_in_process_reads(model):
     """The process simulates each cycle before its request arrives (process.py): the manager
-    must still read, cycle by cycle, exactly what the same hardware in its own process gives."""
+    must still read, cycle by cycle, exactly what the same hardware in its own process gives,
+    the ground truth included. Each runs the same 60 cycles on its own, so that the process is
+    the slower side and sends its TruthSample packed; then both in step, so that the manager is
+    the slower side and the process makes the GroundTruth itself."""
     from op3_manager.hardware.factory import build_hardware_process
     hw_cfg = load_hardware_config()
     local, remote = build_hardware(model, hw_cfg), build_hardware_process(model, hw_cfg)
+
+    def cycle(hw, k):
+        read = hw.bus.bulk_read()
+        out = (read.values, read.lost, read.errors, hw.world.imu(), hw.bus.stats.cycles,
+               hw.bus.stats.last_cycle_bus_time, hw.world.ground_truth(), list(hw.bus.write_errors))
+        hw.bus.sync_write('goal_position', {'l_sho_pitch': 2048 + 6 * k, 'r_knee': 2048 - 700 - 3 * k})
+        if k == 20:
+            hw.bus.sync_write('position_p_gain', {'r_knee': 1600})
+            hw.bus.write('l_knee', 'model_number', 7)  # refused (read-only): reported in cycle k+2
+        hw.bus.cycle(CYCLE)
+        return out
+
     try:
-        for k in range(60):
-            reads = []
-            for hw in (local, remote):
-                read = hw.bus.bulk_read()
-                reads.append((read.values, read.lost, read.errors, hw.world.imu(), hw.bus.stats.cycles,
-                              hw.bus.stats.last_cycle_bus_time))
-                hw.bus.sync_write('goal_position', {'l_sho_pitch': 2048 + 6 * k, 'r_knee': 2048 - 700 - 3 * k})
-                if k == 20:
-                    hw.bus.sync_write('position_p_gain', {'r_knee': 1600})
-                    hw.bus.write('l_knee', 'model_number', 7)  # refused (read-only): reported in cycle k+2
-                hw.bus.cycle(CYCLE)
-            (v0, lost0, err0, imu0, n0, t0), (v1, lost1, err1, imu1, n1, t1) = reads
+        alone = {hw: [cycle(hw, k) for k in range(60)] for hw in (local, remote)}
+        in_step = [(cycle(local, k), cycle(remote, k)) for k in range(60, 120)]
+        for k, (a, b) in enumerate(list(zip(alone[local], alone[remote])) + in_step):
+            (v0, lost0, err0, imu0, n0, t0, truth0, w0), (v1, lost1, err1, imu1, n1, t1, truth1, w1) = a, b
             assert v0 == v1 and lost0 == lost1 and err0 == err1 and n0 == n1 and t0 == t1, 'cycle %d' % k
             for key in ('orientation', 'gyro', 'acc'):
                 assert np.array_equal(imu0[key], imu1[key]), 'cycle %d %s' % (k, key)
+            assert_same_truth(truth0, truth1, k)
+            assert [e[:2] for e in w0] == [e[:2] for e in w1], 'cycle %d' % k
             if k == 22:
-                assert local.bus.write_errors and remote.bus.write_errors
-                assert [e[:2] for e in local.bus.write_errors] == [e[:2] for e in remote.bus.write_errors]
+                assert w0
     finally:
         local.close()
         remote.close()
