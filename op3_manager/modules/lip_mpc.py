@@ -239,8 +239,8 @@ class BlockedReferences:
     rest summed in order, so that every bit is as block by block), the intersection of their
     boxes (lo, hi; the reference leaving a block's first boxes before it ends: the span between)
     and both bounds times the active set's penalty. A block of size L starting s cycles into the
-    horizon of start cycle k is the window (L, k + s). Made once per plan (about 30-60 us for
-    a plan of 200-2500 cycles); per cycle, one gather of 2 x (3 blocks + 1 + 2 blocks) values.
+    horizon of start cycle k is the window (L, k + s). Made once per plan (58 us for 200 cycles,
+    93 us for 1033, 278 us for 4400); per cycle, one gather of 2 x (3 blocks + 1 + 2 blocks) values.
     Frame: the MPC's (odom); units: m."""
 
     QUANTITIES = 5          # the sum term of g, lo, hi, penalty x lo, penalty x hi
