@@ -135,8 +135,12 @@ class TruthModel:
         out = {}
         for side, link in self.foot_links.items():
             mine = [i for i, name in enumerate(names) if name == link]
+            if mine and mine[-1] - mine[0] + 1 == len(mine):   # PyBullet lists a link's contacts together:
+                mine = slice(mine[0], mine[-1] + 1)             # views of the same values, no copies
             fz = float(normal[mine].sum())
-            cop = normal[mine] @ points[mine] / fz if fz > 1e-9 else None
+            # (the product on fresh arrays, as fancy indexing made them: BLAS sums an offset view
+            # in another order, a last bit apart)
+            cop = normal[mine].copy() @ points[mine].copy() / fz if fz > 1e-9 else None
             out[side] = {'force': forces[mine].sum(axis=0), 'normal_force': fz, 'cop': cop}
         return out
 
