@@ -8,6 +8,7 @@ applied through PyBullet's TORQUE_CONTROL (the servo model adds the gearbox fric
 Armature: PyBullet has no joint armature, so the reflected rotor inertia is added to each
 joint's child link, about the joint axis only (see docs/architecture.md, the servo model).
 """
+import operator
 import time
 
 import numpy as np
@@ -19,6 +20,9 @@ from op3_manager.hardware.ground_truth import TruthModel, TruthSample, contact_z
 from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
+
+
+_FIRST, _SECOND = operator.itemgetter(0), operator.itemgetter(1)   # a joint state's position, velocity
 
 
 def _frame(pos, quat):
@@ -161,9 +165,10 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         (the cycle's last read is the next cycle's first): callers must not modify them."""
         at, positions, velocities = self._joint_states_at
         if at != self.time:
-            positions, velocities, _, _ = zip(*pybullet.getJointStates(self.body, self.joint_ids,
-                                                                        physicsClientId=self.client))
-            positions, velocities = np.array(positions), np.array(velocities)
+            states = pybullet.getJointStates(self.body, self.joint_ids, physicsClientId=self.client)
+            count = len(self.joint_ids)
+            positions = np.fromiter(map(_FIRST, states), float, count)     # 1.2 us against 1.9 through
+            velocities = np.fromiter(map(_SECOND, states), float, count)   # zip and np.array
             self._joint_states_at = (self.time, positions, velocities)
         return positions, velocities
 
