@@ -80,7 +80,8 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         out['truth'] = world.truth_model.truth(out['truth'])
         return ForkingPickler.dumps(('cycle', out))
 
-    conn.send(('ready', dict(reply(), truth=pack_truth_sample(world.truth_sample()), truth_model=world.truth_model)))
+    ready = reply()
+    conn.send(('ready', dict(ready, truth=pack_truth_sample(ready['truth']), truth_model=world.truth_model)))
     ahead = None  # the reply of the cycle simulated before its request arrived
     ahead_message = None  # and its message, if it was made before the request came
     manager_slower = False

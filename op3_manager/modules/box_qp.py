@@ -91,18 +91,18 @@ class BoxEqualityQp:
         self._single[key] = result
         return result
 
-    def pack(self, g, b, lo, hi, out=None):
-        """One array (copies, 3n + m) of the data (g, b, lo, hi), each (copies, n) (b: (copies, m)),
-        in the layout ``solve_packed`` reads."""
-        n, m = self.n, self.m
-        data = np.empty((self.copies, self.width)) if out is None else out
+    def pack(self, g, b, lo, hi):
+        """The data (g, b, lo, hi), each (copies, n) (b: (copies, m)), in the layout
+        ``solve_packed`` reads: one array (copies, 3n + m), the solver's own buffer (overwritten by
+        the next ``pack``)."""
+        n, m, data = self.n, self.m, self._data
         data[:, :n], data[:, n:n + m], data[:, n + m:2 * n + m], data[:, 2 * n + m:] = g, b, lo, hi
         return data
 
     def solve(self, g, b, lo, hi):
         """The minimisers (copies, n), or None when the working sets did not settle (cycling, a
         singular working set, or ``max_iterations``); then the next solve starts afresh."""
-        return self.solve_packed(self.pack(g, b, lo, hi, self._data))
+        return self.solve_packed(self.pack(g, b, lo, hi))
 
     def solve_packed(self, data, scaled=None):
         """``solve`` of the data packed by ``pack`` (copies, 3n + m); ``scaled``: the bounds times

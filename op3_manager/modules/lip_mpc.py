@@ -125,11 +125,10 @@ class LipMpc:
     def _finish(self, data, states, last_zmp, tails):
         """Adds to a start cycle's packed data (2, 3 blocks + 1) what depends on the state: the
         last ZMP's rate term and the stability row's right-hand side."""
-        rate, nb, eta, decay_n = 2.0 * self.beta, self.blocks, self.lip.eta, self.decay_n
+        rate, nb, decay_n = 2.0 * self.beta, self.blocks, self.decay_n
         for axis in range(2):   # scalars: two values an axis cost less than array operations
-            state = states[axis]
             data[axis, 0] -= rate * last_zmp[axis]
-            data[axis, nb] = (state[0] + state[1] / eta) - decay_n * tails[axis]
+            data[axis, nb] = self.lip.divergent(states[axis]) - decay_n * tails[axis]
         return data
 
     def problem(self, states, last_zmp, z_ref, half, tails):
@@ -137,9 +136,14 @@ class LipMpc:
         (2, blocks). ``z_ref``, ``half`` (N, 2): the cycles' box centres and half sizes;
         ``states``: (x, xdot) per axis; ``tails`` (2,): the anticipative tails at N."""
         nb = self.blocks
-        data, _ = BlockedReferences(self, z_ref, half, None).data(0)
-        data = self._finish(data, states, last_zmp, tails)
+        data, _ = self._packed_problem(states, last_zmp, z_ref, half, tails)
         return data[:, :nb], data[:, nb:nb + 1], data[:, nb + 1:2 * nb + 1], data[:, 2 * nb + 1:]
+
+    def _packed_problem(self, states, last_zmp, z_ref, half, tails):
+        """``problem``'s data packed as box_qp's ``pack`` (2, 3 blocks + 1), and its bounds times
+        the penalty (2, 2 blocks)."""
+        data, scaled = BlockedReferences(self, z_ref, half, None).data(0)
+        return self._finish(data, states, last_zmp, tails), scaled
 
     def _stability_rhs(self, states, tails):
         """Per axis, the stability row's right-hand side x_u(0) - decay^N tail (2,)."""
@@ -148,8 +152,7 @@ class LipMpc:
     def solve(self, states, last_zmp, z_ref, half, tails):
         """The block values u (2, blocks) of the problem at ``z_ref``, ``half`` (N, 2) (for a
         whole walk, ``references`` once and ``solve_at`` each cycle cost less)."""
-        data, scaled = BlockedReferences(self, z_ref, half, None).data(0)
-        return self._solve_packed(self._finish(data, states, last_zmp, tails), scaled)
+        return self._solve_packed(*self._packed_problem(states, last_zmp, z_ref, half, tails))
 
     def solve_at(self, references, k, states, last_zmp):
         """``solve`` at start cycle ``k`` of ``references`` (BlockedReferences)."""
@@ -246,7 +249,7 @@ class BlockedReferences:
     QUANTITIES = 5          # the sum term of g, lo, hi, penalty x lo, penalty x hi
 
     def __init__(self, mpc, samples, half, tails):
-        self.samples, self.half, self.tails = samples, half, tails
+        self.samples, self.tails = samples, tails
         sizes = np.asarray(mpc.sizes)
         longest, span, nb = int(sizes.max()), len(samples), mpc.blocks
         table = np.zeros((2, self.QUANTITIES, longest, span))
