@@ -119,8 +119,10 @@ class BoxEqualityQp:
         single, following = self._single, self._following
         previous = self._keys
         if previous is not None and all(key in single for key in previous):
-            # the set that followed the last one the last time it was met, or itself
-            keys = [following.get(key, key) for key in previous]
+            # the set that followed the last one the last time it was met, or itself; a cache
+            # cleared in the middle of a solve forgets maps the successors it then recorded name
+            keys = [after if after in single else before
+                    for before, after in ((key, following.get(key, key)) for key in previous)]
             maps = [single[key] for key in keys]
         else:                   # after a restart: the working sets of the last v and these bounds
             previous = None

@@ -80,3 +80,19 @@ def test_a_box_that_cannot_meet_the_equality_is_not_solved():
     assert qp.solve(np.zeros((1, 6)), b, lo, hi) is None
     # and it recovers on a feasible problem
     assert qp.solve(np.zeros((1, 6)), np.array([[0.0]]), lo, hi) is not None
+
+
+def test_a_successor_whose_map_the_cache_forgot_is_not_used():
+    """The cache is cleared when it is full, in the middle of a solve if it must: the successors
+    that solve then records can name working sets whose maps are gone (a velocity walk met it).
+    The next solve starts from its last sets instead, and finds the same minimisers."""
+    rng = np.random.default_rng(9)
+    h, a = random_structure(rng)
+    g = rng.normal(0.0, 2.0, (2, 12))
+    b, lo, hi = np.zeros((2, 1)), np.full((2, 12), -0.4), np.full((2, 12), 0.4)
+    qp = BoxEqualityQp(h, a, copies=2)
+    qp.solve(g, b, lo, hi)
+    for key in qp._keys:
+        qp._following[key] = b'a working set no longer kept'
+    u = qp.solve(g, b, lo, hi)
+    assert u is not None and np.array_equal(u, BoxEqualityQp(h, a, copies=2).solve(g, b, lo, hi))
