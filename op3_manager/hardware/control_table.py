@@ -67,14 +67,22 @@ class TableBank:
         """The firmware's update of several items on every servo (read-only items included):
         ``values`` (items, servos) integers, each clipped to its item's range as ``ControlTable.set``
         does."""
+        minimum, maximum = self.bounds(names)
+        self.write_columns(names, np.minimum(np.maximum(np.asarray(values, dtype=np.int64), minimum), maximum))
+
+    def bounds(self, names):
+        """The items' (minimum, maximum), each an (items, 1) int64 array."""
         names = tuple(names)
         bounds = self._bounds.get(names)
         if bounds is None:
             items = [self.layout.item(name) for name in names]
             bounds = (np.array([[item.minimum] for item in items]), np.array([[item.maximum] for item in items]))
             self._bounds[names] = bounds
-        clipped = np.minimum(np.maximum(np.asarray(values, dtype=np.int64), bounds[0]), bounds[1])
-        for name, row in zip(names, clipped):
+        return bounds
+
+    def write_columns(self, names, values):
+        """set_columns of values already within their items' ranges."""
+        for name, row in zip(names, values):
             self.column(name)[:] = row
 
 

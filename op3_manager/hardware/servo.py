@@ -14,6 +14,8 @@ firmware's behaviour from the next firmware period, as on the servo.
 """
 import numpy as np
 
+from op3_manager.hardware import firmware_kernel as kernel
+
 PRESENT_ITEMS = ('present_position', 'present_velocity', 'present_current', 'present_pwm')
 POSITION_MODE = 3
 VELOCITY_MODE = 1
@@ -47,20 +49,32 @@ class ServoBank:
         self.overload_margin = float(servo_cfg['overload_margin'])
         self.overload_bit = 1 << int(device['error_bits']['overload'])
         n = len(self.names)
-        self.integral = np.zeros(n)
-        self.vel_integral = np.zeros(n)
-        self.prev_error = np.zeros(n)
+        # what the compiled firmware reads and writes (firmware_kernel.py's rows), and views of them
+        self.params = np.zeros((kernel.PARAMETER_ROWS, n))
+        self.state = np.zeros((kernel.STATE_ROWS, n))
+        self.peaks = np.zeros((2, n))   # the largest |speed| (rad/s) and |torque| (N.m) met, per servo
+        self.constants = np.zeros(kernel.CONSTANTS)
+        for index, value in ((kernel.TICKS_PER_RAD, 1.0 / self.rad_per_tick),
+                             (kernel.HALF_BACKLASH_TICKS, 0.5 * self.backlash_ticks),
+                             (kernel.TAU_STALL, self.tau_stall), (kernel.PWM_FULL, self.pwm_full),
+                             (kernel.W_NO_LOAD, self.w_no_load), (kernel.VISCOUS, self.viscous),
+                             (kernel.COULOMB, self.coulomb), (kernel.RAD_S_PER_VELOCITY_UNIT, self.rad_s_per_vel_unit),
+                             (kernel.ZERO_TICK, self.zero_tick), (kernel.I_STALL, self.i_stall),
+                             (kernel.CURRENT_UNIT, self.current_unit)):
+            self.constants[index] = value
+        self.integral = self.state[kernel.INTEGRAL]
+        self.vel_integral = self.state[kernel.VELOCITY_INTEGRAL]
+        self.prev_error = self.state[kernel.PREVIOUS_ERROR]
+        self.pwm = self.state[kernel.PWM]
+        self.torque = self.state[kernel.TORQUE]
+        self._goal_less_zero = self.params[kernel.GOAL_LESS_ZERO]
+        self._joint_torque = np.zeros(n)
+        self._present = np.zeros((len(PRESENT_ITEMS), n), dtype=np.int64)
+        self._present_bounds = np.ascontiguousarray(np.hstack(table_bank.bounds(PRESENT_ITEMS)).T)
+        self._coulomb_speed = np.full(n, self.coulomb_speed)   # an array: array / array costs less than / a float
         self.at_limit_time = np.zeros(n)
         self._timing_overload = False   # some timer is above zero (else the watch has nothing to add)
-        self.torque = np.zeros(n)
-        self.pwm = np.zeros(n)
         self._ticks_per_rad = 1.0 / self.rad_per_tick
-        # the firmware's scalars as arrays of the bank's size: an array-by-array operation costs
-        # less than an array-by-scalar one (0.25 against 0.39 us here), and gives the same values
-        self._per_servo = {name: np.full(n, float(value)) for name, value in (
-            ('ticks_per_rad', self._ticks_per_rad), ('tau_stall', self.tau_stall), ('pwm_full', self.pwm_full),
-            ('w_no_load', self.w_no_load), ('viscous', self.viscous), ('coulomb', self.coulomb),
-            ('coulomb_speed', self.coulomb_speed))}
         self._arrays = {}
         self._refresh_all()
         for i, table in enumerate(self.tables):
@@ -78,34 +92,42 @@ class ServoBank:
         self._derive()
 
     def _derive(self):
-        """Per-servo constants the firmware loop needs, recomputed after each write."""
-        a = self._arrays
-        self._kpp = a['position_p_gain'] / self.p_div
-        self._kpi = a['position_i_gain'] / self.i_div
-        self._kpd = a['position_d_gain'] / self.d_div
-        self._pwm_cap = np.minimum(a['pwm_limit'], a['goal_pwm'])
-        self._pwm_floor = -self._pwm_cap
-        self._overload_pwm = self.overload_margin * self._pwm_cap
+        """Per-servo constants the firmware loop needs (the kernel's parameter rows), recomputed
+        after each write."""
+        a, p, c = self._arrays, self.params, self.constants
+        p[kernel.KPP] = a['position_p_gain'] / self.p_div
+        p[kernel.KPI] = a['position_i_gain'] / self.i_div
+        p[kernel.KPD] = a['position_d_gain'] / self.d_div
+        p[kernel.PWM_CAP] = np.minimum(a['pwm_limit'], a['goal_pwm'])
+        p[kernel.PWM_FLOOR] = -p[kernel.PWM_CAP]
+        p[kernel.OVERLOAD_PWM] = self.overload_margin * p[kernel.PWM_CAP]
         self._goal = np.minimum(np.maximum(a['goal_position'], a['min_position_limit']), a['max_position_limit'])
-        self._goal_less_zero = self._goal - self.zero_tick
-        self._tau_limit = np.minimum(a['current_limit'] * self.current_unit / self.i_stall * self.tau_stall,
-                                     self.tau_stall)
-        self._tau_floor = -self._tau_limit
-        self._driving = ((a['torque_enable'] > 0) & (a['hardware_error_status'] == 0)).astype(float)
+        p[kernel.GOAL_LESS_ZERO] = self._goal - self.zero_tick
+        p[kernel.TAU_LIMIT] = np.minimum(a['current_limit'] * self.current_unit / self.i_stall * self.tau_stall,
+                                         self.tau_stall)
+        p[kernel.TAU_FLOOR] = -p[kernel.TAU_LIMIT]
+        p[kernel.DRIVING] = (a['torque_enable'] > 0) & (a['hardware_error_status'] == 0)
+        p[kernel.MODE] = a['operating_mode']
+        p[kernel.GOAL_VELOCITY] = a['goal_velocity']
+        p[kernel.VELOCITY_P] = a['velocity_p_gain'] / 128.0
+        p[kernel.VELOCITY_I] = a['velocity_i_gain'] / 65536.0
+        p[kernel.CURRENT_TORQUE] = a['goal_current'] * self.current_unit / self.i_stall * self.tau_stall
         # the common case's shortcuts (x * 1 and x + 0 * I are x): every servo driving, no I gain
-        self._all_driving = bool(np.all(self._driving == 1.0))
-        self._any_i_gain = bool(np.any(self._kpi != 0.0))
-        self._all_position_mode = bool(np.all(a['operating_mode'] == POSITION_MODE))
+        c[kernel.ALL_DRIVING] = bool(np.all(p[kernel.DRIVING] == 1.0))
+        c[kernel.ANY_I_GAIN] = bool(np.any(p[kernel.KPI] != 0.0))
+        c[kernel.ALL_POSITION_MODE] = bool(np.all(a['operating_mode'] == POSITION_MODE))
 
     def _refresh(self, i, item_name):
         self.refresh_item(item_name, i)
 
     def refresh_item(self, item_name, indices):
-        """After a write of ``item_name`` to the servos ``indices`` (an index or an integer array):
+        """After a write of ``item_name`` to the servos ``indices`` (an index, an integer array or a slice):
         the firmware's cache of it (and what is derived from it) from the tables. Torque enabled on
         a servo with a hardware error stays off until a reboot, and a torque write clears the
         integrators, as the firmware does."""
         if item_name == 'torque_enable':
+            if isinstance(indices, slice):
+                indices = np.arange(len(self.names))[indices]
             torque, errors = self.table_bank.column('torque_enable'), self.table_bank.column('hardware_error_status')
             refused = np.atleast_1d(indices)[(np.atleast_1d(torque[indices]) != 0)
                                              & (np.atleast_1d(errors[indices]) != 0)]
@@ -147,46 +169,20 @@ class ServoBank:
 
     # ----------------------------------------------------------------- the 1 kHz firmware
     def firmware_step(self, position, velocity):
-        """One firmware period: joint positions (rad) and speeds (rad/s) -> joint torques (N.m)."""
-        a, k = self._arrays, self._per_servo
-        # the tick error from the goal less the zero tick: the same integers as goal - (ticks + zero)
-        error = self._goal_less_zero - np.rint(position * k['ticks_per_rad'])
-        if self.backlash_ticks > 0.0:  # the gear's slop: no drive until the error exceeds it
-            error = np.sign(error) * np.maximum(np.abs(error) - 0.5 * self.backlash_ticks, 0.0)
-        self.integral += error
-        derivative = error - self.prev_error
-        self.prev_error = error
-        if self._any_i_gain:
-            pwm_cmd = self._kpp * error + self._kpi * self.integral + self._kpd * derivative
-        else:
-            pwm_cmd = self._kpp * error + self._kpd * derivative
-        if not self._all_position_mode:
-            # velocity mode: PI on the speed error in velocity units (the firmware's velocity loop)
-            vel_error = a['goal_velocity'] - velocity / self.rad_s_per_vel_unit
-            self.vel_integral += vel_error
-            pwm_velocity = a['velocity_p_gain'] / 128.0 * vel_error + a['velocity_i_gain'] / 65536.0 * self.vel_integral
-            pwm_cmd = np.where(a['operating_mode'] == POSITION_MODE, pwm_cmd, pwm_velocity)
-        self.pwm = np.minimum(np.maximum(pwm_cmd, self._pwm_floor), self._pwm_cap)
-        torque = k['tau_stall'] * (self.pwm / k['pwm_full'] - velocity / k['w_no_load'])
-        if not self._all_position_mode:
-            # current mode: the goal current (signed units) sets the torque directly
-            current_torque = a['goal_current'] * self.current_unit / self.i_stall * self.tau_stall
-            torque = np.where(a['operating_mode'] == CURRENT_MODE, current_torque, torque)
-        torque = np.minimum(np.maximum(torque, self._tau_floor), self._tau_limit)
-        if not self._all_driving:
-            torque = torque * self._driving
-        self.torque = torque
-        self._overload_watch(pwm_cmd)
-        friction = k['viscous'] * velocity + k['coulomb'] * np.tanh(velocity / k['coulomb_speed'])
-        return torque - friction
+        """One firmware period: joint positions (rad) and speeds (rad/s) -> joint torques (N.m;
+        the same array each period, overwritten by the next). Updates ``peaks``."""
+        # numpy's tanh, not the C library's: the two differ in the last bit (firmware_kernel.py)
+        smoothed = np.tanh(velocity / self._coulomb_speed)
+        at_limit = kernel.firmware_period(self.params, self.state, self.constants, position, velocity, smoothed,
+                                          self.peaks, self._joint_torque)
+        if at_limit or self._timing_overload:
+            self._overload_watch()
+        return self._joint_torque
 
-    def _overload_watch(self, pwm_cmd):
-        at_limit = np.abs(pwm_cmd) >= self._overload_pwm
-        if not self._all_driving:
-            at_limit = self._driving * at_limit
-        if not (self._timing_overload or np.count_nonzero(at_limit)):
-            return  # no servo at its limit, none was: every timer stays at zero
-        self.at_limit_time = (self.at_limit_time + self.period) * at_limit
+    def _overload_watch(self):
+        """The overload timers of the servos at their limit (the others at zero); a timer past
+        ``overload_time`` raises the overload error."""
+        self.at_limit_time = (self.at_limit_time + self.period) * self.state[kernel.AT_LIMIT]
         self._timing_overload = bool(np.count_nonzero(self.at_limit_time))
         if self.at_limit_time.max() <= self.overload_time:
             return
@@ -197,8 +193,5 @@ class ServoBank:
 
     def sample_present(self, position, velocity):
         """Write the present_* items as the firmware would (ticks, velocity and current units)."""
-        ticks = np.rint(position * self._ticks_per_rad) + self.zero_tick
-        current = self.torque / self.tau_stall * self.i_stall / self.current_unit
-        vel_units = velocity / self.rad_s_per_vel_unit
-        # astype truncates toward zero, as the firmware's conversion does
-        self.table_bank.set_columns(PRESENT_ITEMS, np.array((ticks, vel_units, current, self.pwm)).astype(np.int64))
+        kernel.present_items(position, velocity, self.state, self.constants, self._present_bounds, self._present)
+        self.table_bank.write_columns(PRESENT_ITEMS, self._present)

@@ -57,8 +57,7 @@ class SimulatedServos:
             for table in self.tables.values():
                 table.write('torque_enable', 1)
         self.time = 0.0
-        self.peak_speed = np.zeros(len(model.joint_names))
-        self.peak_torque = np.zeros(len(model.joint_names))
+        self.peak_speed, self.peak_torque = self.bank.peaks   # rad/s, N.m per servo: the largest met
 
     def _hold(self, q):
         """Present and goal positions at the joint pose q (rad)."""
@@ -108,13 +107,16 @@ class SimulatedServos:
         return refused
 
     def _indices_of(self, joints):
-        """The servos' indices of ``joints`` (an integer array; the controller writes the same
-        joints every cycle, so the arrays are kept by the joints' names)."""
+        """The servos' indices of ``joints``: every servo in the bank's order (the controller's
+        goal write each cycle) as a slice, which numpy copies faster than it gathers; else an
+        integer array, kept by the joints' names (the controller writes the same joints each cycle)."""
         key = tuple(joints)
         indices = self._indices.get(key)
         if indices is None:
             index = self.table_bank.index
             indices = np.array([index[joint] for joint in joints])
+            if np.array_equal(indices, np.arange(len(self.table_bank.names))):
+                indices = slice(None)
             if len(self._indices) < 64:
                 self._indices[key] = indices
         return indices
@@ -128,17 +130,7 @@ class SimulatedServos:
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""
         steps = int(round(duration / self.backend.dt))
         backend, bank = self.backend, self.bank
-        speeds, torques = [], []
-        for _ in range(steps):
-            q, v = backend.joint_states()
-            tau = bank.firmware_step(q, v)
-            backend.apply_torques(tau)
-            backend.substep()
-            speeds.append(v)
-            torques.append(bank.torque)
-        if steps:  # the cycle's peaks at once: a maximum does not depend on the order
-            np.maximum(self.peak_speed, np.abs(speeds).max(axis=0), out=self.peak_speed)
-            np.maximum(self.peak_torque, np.abs(torques).max(axis=0), out=self.peak_torque)
+        backend.run_substeps(steps, bank.firmware_step)
         self.time += steps * backend.dt
         q, v = backend.joint_states()
         bank.sample_present(q, v)

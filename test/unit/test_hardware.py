@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout, TableBank
+from op3_manager.hardware import firmware_kernel as kernel
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.hardware.simulated_servos import load_device
 from op3_manager.hardware.units import Units
@@ -462,3 +463,70 @@ def test_the_cycle_zmp_of_a_robot_standing_still_is_under_its_com_and_quiet():
     for axis in range(2):
         assert noise.cycle_std[axis] < 0.2 * noise.last_substep_std[axis]
         assert abs(noise.cycle_mean_from_com[axis]) < 0.001
+
+
+def _numpy_firmware(bank, position, velocity, integral, vel_integral, prev_error):
+    """The firmware period of servo.py written as numpy operations on the bank's cached items (the
+    model's equations, the order of operations the compiled kernel must keep): (joint torque,
+    motor torque, PWM, at the overload margin) and the updated integrators and last error."""
+    a = bank.value
+    kpp, kpi, kpd = a('position_p_gain') / bank.p_div, a('position_i_gain') / bank.i_div, a('position_d_gain') / bank.d_div
+    cap = np.minimum(a('pwm_limit'), a('goal_pwm'))
+    goal = np.minimum(np.maximum(a('goal_position'), a('min_position_limit')), a('max_position_limit'))
+    error = (goal - bank.zero_tick) - np.rint(position * (1.0 / bank.rad_per_tick))
+    if bank.backlash_ticks > 0.0:
+        error = np.sign(error) * np.maximum(np.abs(error) - 0.5 * bank.backlash_ticks, 0.0)
+    integral = integral + error
+    if np.any(kpi):   # without an I gain anywhere, no I term (0 * I could turn a -0.0 into 0.0)
+        command = kpp * error + kpi * integral + kpd * (error - prev_error)
+    else:
+        command = kpp * error + kpd * (error - prev_error)
+    mode = a('operating_mode')
+    if np.any(mode != 3):   # the velocity loop runs only when some servo is not in position mode
+        vel_error = a('goal_velocity') - velocity / bank.rad_s_per_vel_unit
+        vel_integral = vel_integral + vel_error
+        velocity_command = a('velocity_p_gain') / 128.0 * vel_error + a('velocity_i_gain') / 65536.0 * vel_integral
+        command = np.where(mode == 3, command, velocity_command)
+    pwm = np.minimum(np.maximum(command, -cap), cap)
+    torque = bank.tau_stall * (pwm / bank.pwm_full - velocity / bank.w_no_load)
+    torque = np.where(mode == 0, a('goal_current') * bank.current_unit / bank.i_stall * bank.tau_stall, torque)
+    limit = np.minimum(a('current_limit') * bank.current_unit / bank.i_stall * bank.tau_stall, bank.tau_stall)
+    driving = ((a('torque_enable') > 0) & (a('hardware_error_status') == 0)).astype(float)
+    torque = np.minimum(np.maximum(torque, -limit), limit) * driving
+    at_limit = driving * (np.abs(command) >= bank.overload_margin * cap)
+    friction = bank.viscous * velocity + bank.coulomb * np.tanh(velocity / bank.coulomb_speed)
+    return (torque - friction, torque, pwm, at_limit), (integral, vel_integral, error)
+
+
+@pytest.mark.parametrize('backlash, every_mode', [(0.0, False), (0.0, True), (0.0044, True)])
+def test_the_compiled_firmware_is_the_numpy_model_to_the_bit(model, backlash, every_mode):
+    """firmware_kernel.py against the model's equations in numpy: the walk's case (every servo in
+    position mode, driving, no I gain) and every mode at once (position servos with and without
+    an I gain, velocity and current mode, a servo with its torque off); random joint states (some
+    at rest), the same values to the last bit."""
+    hw = rig(model, override={'servo': {'backlash': backlash, 'overload_time': 100.0}})
+    servos, names, rng = hw.servos, model.joint_names, np.random.default_rng(7)
+    if every_mode:
+        servos.sync_write('position_i_gain', {names[0]: 300, names[1]: 50})
+        for mode, joints in ((1, names[2:5]), (0, names[5:7])):
+            for joint in joints:
+                servos.tables[joint].write('torque_enable', 0)
+                servos.tables[joint].write('operating_mode', mode)
+                servos.tables[joint].write('torque_enable', 1)
+        servos.sync_write('goal_velocity', dict(zip(names[2:5], (150, -80, 0))))
+        servos.sync_write('goal_current', dict(zip(names[5:7], (400, -250))))
+        servos.sync_write('torque_enable', {names[8]: 0})
+    bank = servos.bank
+    n = len(names)
+    for k in range(200):
+        if k % 50 == 0:
+            servos.sync_write('goal_position', dict(zip(names, rng.integers(0, 4096, n).tolist())))
+        q, v = rng.normal(0.0, 1.0, n), rng.normal(0.0, 2.0, n) * (rng.random(n) > 0.2)
+        expected, state = _numpy_firmware(bank, q, v, bank.integral.copy(), bank.vel_integral.copy(),
+                                          bank.prev_error.copy())
+        joint_torque = bank.firmware_step(q, v)
+        for got, want in zip((joint_torque, bank.torque, bank.pwm), expected[:3]):
+            assert got.tobytes() == want.tobytes()
+        assert np.array_equal(bank.state[kernel.AT_LIMIT], expected[3])
+        for got, want in zip((bank.integral, bank.vel_integral, bank.prev_error), state):
+            assert got.tobytes() == want.tobytes()
