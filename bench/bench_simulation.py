@@ -5,7 +5,9 @@ process (one cycle ahead, with the IMU and ground-truth reply a lockstep manager
 by a manager that does nothing else: the fastest a lockstep run of the node can go here. The
 floor ratio of each: a cycle's wall time over PyBullet's own eight steps (stepSimulation) in the
 same run. Targets: at least 10x real time headless; the hardware process's floor ratio at most 1.5
-(the node's, with its publishing, is on /diagnostics and in the manager_interface test)."""
+(the node's, with its publishing, is on /diagnostics and in the manager_interface test); the
+hardware process's own Python a cycle (its time less PyBullet's steps: the firmware, the bus, the
+ground truth's sample, the reply) under 0.2 ms."""
 import os
 import time
 
@@ -19,6 +21,7 @@ SIM_SECONDS = 10.0
 CYCLE = 0.008
 TARGET_RTF = 10.0
 TARGET_FLOOR_RATIO = 1.5
+TARGET_PROCESS_PYTHON_MS = 0.2
 
 
 def real_time_factor(model, use_bus):
@@ -79,6 +82,7 @@ def main():
     without_bus, per_cycle_raw, substep_raw, physics_raw = real_time_factor(model, False)
     ceiling, per_cycle_process, own_process, physics_process = process_ceiling(model)
     floor_ratio = per_cycle_process / physics_process
+    process_python_ms = (own_process - physics_process) * 1e3
     write_result('simulation', {
         'simulated_seconds': SIM_SECONDS,
         'physics_hz': 1.0 / load_hardware_config()['world']['physics_dt'],
@@ -94,11 +98,14 @@ def main():
             'real_time_factor': ceiling, 'wall_ms_per_8ms_cycle': per_cycle_process * 1e3,
             'process_own_ms_per_cycle': own_process * 1e3,
             'pybullet_step_ms_per_cycle': physics_process * 1e3,
+            'process_python_ms_per_cycle': process_python_ms,
             'floor_ratio': floor_ratio},
         'target_real_time_factor': TARGET_RTF,
         'target_floor_ratio': TARGET_FLOOR_RATIO,
+        'target_process_python_ms': TARGET_PROCESS_PYTHON_MS,
         'meets_target': min(with_bus, without_bus) >= TARGET_RTF,
         'meets_floor_ratio_target': floor_ratio <= TARGET_FLOOR_RATIO,
+        'meets_process_python_target': process_python_ms < TARGET_PROCESS_PYTHON_MS,
     })
 
 

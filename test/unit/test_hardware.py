@@ -470,7 +470,8 @@ def _numpy_firmware(bank, position, velocity, integral, vel_integral, prev_error
     model's equations, the order of operations the compiled kernel must keep): (joint torque,
     motor torque, PWM, at the overload margin) and the updated integrators and last error."""
     a = bank.value
-    kpp, kpi, kpd = a('position_p_gain') / bank.p_div, a('position_i_gain') / bank.i_div, a('position_d_gain') / bank.d_div
+    kpp, kpi = a('position_p_gain') / bank.p_div, a('position_i_gain') / bank.i_div
+    kpd = a('position_d_gain') / bank.d_div
     cap = np.minimum(a('pwm_limit'), a('goal_pwm'))
     goal = np.minimum(np.maximum(a('goal_position'), a('min_position_limit')), a('max_position_limit'))
     error = (goal - bank.zero_tick) - np.rint(position * (1.0 / bank.rad_per_tick))
