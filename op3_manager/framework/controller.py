@@ -143,21 +143,23 @@ class Controller:
     def _read(self):
         read = self.bus.bulk_read()
         lost = set(read.lost)
-        for name in self.joint_names:
+        rows = dict(zip(read.items, read.rows))
+        position, velocity, current = (rows.get(item) for item in ('present_position', 'present_velocity',
+                                                                     'present_current'))
+        gains = [(gain, rows[gain]) for gain in GAIN_ITEMS if gain in rows]
+        for i, name in enumerate(read.names):
             if name in lost and self._read_once:
                 continue
-            values = read.values[name]
             dxl = self.dxls[name]
             offset = self.offsets[name] if self.offsets_enabled else 0.0
-            if 'present_position' in values:
-                dxl.present_position = self.units.tick_to_rad(values['present_position']) - offset
-            if 'present_velocity' in values:
-                dxl.present_velocity = float(self.units.units_to_rad_s(values['present_velocity']))
-            if 'present_current' in values:
-                dxl.present_torque = float(self.units.units_to_amps(values['present_current']))
-            for gain in GAIN_ITEMS:
-                if gain in values:
-                    setattr(dxl, gain, values[gain])
+            if position is not None:
+                dxl.present_position = self.units.tick_to_rad(position[i]) - offset
+            if velocity is not None:
+                dxl.present_velocity = float(self.units.units_to_rad_s(velocity[i]))
+            if current is not None:
+                dxl.present_torque = float(self.units.units_to_amps(current[i]))
+            for gain, row in gains:
+                setattr(dxl, gain, row[i])
             if not self._read_once:
                 dxl.goal_position = dxl.present_position
         self._read_once = True

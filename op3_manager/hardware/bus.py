@@ -8,16 +8,26 @@ the packet sizes. Faults: lost status packets (the reader keeps the last value a
 loss), servos that never answer, servos that report an overload.
 """
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 
 @dataclass
 class BulkRead:
-    """One bulk read as the manager receives it: raw values per joint and item."""
-    values: dict
+    """One bulk read as the manager receives it: raw values per item and joint. ``rows[k][i]`` is
+    item ``items[k]`` of joint ``names[i]`` (a lost joint's last value that arrived); the rows are
+    the bus's, made new by each sample: a reader must not change them."""
+    names: tuple
+    items: tuple
+    rows: list
     lost: list = field(default_factory=list)   # joints whose status packet did not arrive
     errors: dict = field(default_factory=dict)  # joint -> hardware_error_status, where non-zero
+
+    @cached_property
+    def values(self):
+        """{joint: {item: raw value}}, the same values by joint (made when first asked)."""
+        return {name: dict(zip(self.items, answer)) for name, answer in zip(self.names, zip(*self.rows))}
 
 
 @dataclass
@@ -51,7 +61,8 @@ class DynamixelBus:
             servos.bank.set_error(self.names.index(name), overload_bit)
         self._pending = []    # writes queued this cycle
         self._in_flight = []  # writes queued last cycle, delivered at the start of this one
-        self._last = {n: {item: self.tables[n].get(item) for item in self.read_items} for n in self.names}
+        self._names, self._items = tuple(self.names), tuple(self.read_items)
+        self._last = [[self.tables[n].get(item) for n in self.names] for item in self.read_items]  # rows, as BulkRead
         self._lost_now = []
         self.stats = BusStats()
         self.write_errors = []  # (joint, item, reason) of refused writes, drained by the manager
@@ -63,8 +74,7 @@ class DynamixelBus:
         if self._errors.any():
             errors = {self.names[i]: int(self._errors[i]) for i in self._errors.nonzero()[0]
                       if self.names[i] not in self._lost_now}
-        # each answer's dict is made new by the sample that received it: the reads share none
-        return BulkRead(values=dict(self._last), lost=list(self._lost_now), errors=errors)
+        return BulkRead(self._names, self._items, self._last, list(self._lost_now), errors)
 
     def sync_write(self, item, values):
         """Queue one item for several joints (raw units), sent as one sync-write packet."""
@@ -109,17 +119,19 @@ class DynamixelBus:
                 self.write_errors.append((joint, item, reason))
 
     def _sample(self):
+        """The status packets of this cycle: each servo's read items, or, for a packet lost (a
+        silent servo, or a loss drawn in the joints' order), its last values that arrived."""
         self._lost_now = []
-        answers = zip(*[column.tolist() for column in self._read_columns])
-        items = self.read_items
-        for name, answer in zip(self.names, answers):
-            lost = name in self.silent or (self.loss_probability > 0.0 and self.rng.random() < self.loss_probability)
-            if lost:
-                self._lost_now.append(name)
-                self.stats.lost_packets += 1
-                self.stats.losses_by_joint[name] = self.stats.losses_by_joint.get(name, 0) + 1
-                continue
-            self._last[name] = dict(zip(items, answer))
+        rows = [column.tolist() for column in self._read_columns]
+        if self.silent or self.loss_probability > 0.0:
+            for i, name in enumerate(self.names):
+                if name in self.silent or (self.loss_probability > 0.0 and self.rng.random() < self.loss_probability):
+                    self._lost_now.append(name)
+                    self.stats.lost_packets += 1
+                    self.stats.losses_by_joint[name] = self.stats.losses_by_joint.get(name, 0) + 1
+                    for row, last in zip(rows, self._last):
+                        row[i] = last[i]
+        self._last = rows
 
     # ----------------------------------------------------------------- bus-time model
     def _packet_time(self, n_bytes):

@@ -53,7 +53,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         read = bus.bulk_read()
         errors, bus.write_errors = list(bus.write_errors), []
         imu = world.imu()
-        return {'read': (read.values, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
+        return {'read': (read.rows, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': tuple(imu[key].tolist() for key in IMU_KEYS),   # lists pickle faster than arrays
                 'truth': world.truth_sample(),   # packed when sent; a GroundTruth when there is time (below)
                 'physics': world.cycle_physics_seconds}
@@ -81,7 +81,8 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         return ForkingPickler.dumps(('cycle', out))
 
     ready = reply()
-    conn.send(('ready', dict(ready, truth=pack_truth_sample(ready['truth']), truth_model=world.truth_model)))
+    conn.send(('ready', dict(ready, truth=pack_truth_sample(ready['truth']), truth_model=world.truth_model,
+                             read_layout=(tuple(bus.names), tuple(bus.read_items)))))
     ahead = None  # the reply of the cycle simulated before its request arrived
     ahead_message = None  # and its message, if it was made before the request came
     manager_slower = False
@@ -115,9 +116,10 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
 class ProcessBus:
     """The manager-side bus: writes are queued locally and shipped with the cycle request."""
 
-    def __init__(self, owner, tables):
+    def __init__(self, owner, tables, names, read_items):
         self._owner = owner
         self.tables = tables
+        self._names, self._items = tuple(names), tuple(read_items)   # the bulk read's joints and items
         self._writes = []
         self.write_errors = []
         self.stats = BusStats()
@@ -132,8 +134,8 @@ class ProcessBus:
         self._writes.append(('write_bytes', (joint, start_item, bytes(data))))
 
     def bulk_read(self):
-        values, lost, errors = self._owner.latest()['read']
-        return BulkRead(values=values, lost=lost, errors=errors)
+        rows, lost, errors = self._owner.latest()['read']
+        return BulkRead(self._names, self._items, rows, lost, errors)
 
     def cycle(self, period):
         writes, self._writes = self._writes, []
@@ -202,7 +204,7 @@ class HardwareProcess(HardwareInterface):
         kind, self._latest = self._conn.recv()
         if kind != 'ready':
             raise RuntimeError('the hardware process did not start')
-        self.bus = ProcessBus(self, tables)
+        self.bus = ProcessBus(self, tables, *self._latest.pop('read_layout'))
         self.units = Units(device)
         self.world = ProcessWorld(self, self._latest.pop('truth_model'))
 
