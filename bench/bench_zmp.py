@@ -1,8 +1,9 @@
 """Benchmark: the measured ZMP standing still, the judge's measurement (in-process hardware, no
 ROS). The cycle's ZMP (the contact forces averaged over its eight physics substeps) against the
-last substep's contact solve alone; with the configured leg gains (P 1600, D 3000) and with the
-legs' D gain at 0, which shows where the remaining noise comes from (the D term on single-tick
-flips of the encoders: a 500 Hz buzz). Target: std under 2 mm standing."""
+last substep's contact solve alone; with the configuration (the stand module's quiet hold: the
+legs' D 2000 while the IMU is calm, 3000 once disturbed), with D 3000 throughout, and with the
+legs' D gain at 0, which shows where the noise comes from (the D term on single-tick flips of
+the encoders: a 500 Hz buzz). Target: std under 2 mm standing."""
 import dataclasses
 
 from common import write_result
@@ -13,9 +14,11 @@ TARGET_STD_M = 0.002
 
 def main():
     configured = standing_zmp_noise()
+    full_d = standing_zmp_noise(quiet_hold=False)
     without_d = standing_zmp_noise(leg_gains={'p': 1600, 'i': 0, 'd': 0})
     write_result('zmp', {
         'configured_leg_gains': dataclasses.asdict(configured),
+        'legs_d_gain_3000_throughout': dataclasses.asdict(full_d),
         'legs_d_gain_0': dataclasses.asdict(without_d),
         'target_std_m': TARGET_STD_M,
         'meets_target': bool(max(configured.cycle_std) < TARGET_STD_M),

@@ -23,10 +23,16 @@ class StandingZmpNoise:
     cycles: int
 
 
-def standing_zmp_noise(stand_until=12.0, window=3.0, leg_gains=None):
+def standing_zmp_noise(stand_until=12.0, window=3.0, leg_gains=None, quiet_hold=True):
     """Stand up, then measure over ``window`` s of standing (robot time). ``leg_gains``
-    ({p, i, d}, Dynamixel units): the stand module's leg servo gains instead of the config's."""
-    overrides = {} if leg_gains is None else {'stand_module': {'servo_gains': {'legs': dict(leg_gains)}}}
+    ({p, i, d}, Dynamixel units): the stand module's leg servo gains instead of the config's, and
+    then throughout (no quiet hold); ``quiet_hold`` False: the configured gains throughout."""
+    module = {}
+    if leg_gains is not None:
+        module['servo_gains'] = {'legs': dict(leg_gains)}
+    if leg_gains is not None or not quiet_hold:
+        module['posture'] = {'quiet_hold': None}
+    overrides = {'stand_module': module} if module else {}
     with InProcessRobot(overrides) as robot:
         robot.step(odometry=False)
         robot.stand_up()

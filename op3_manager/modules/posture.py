@@ -5,9 +5,12 @@ through the kinematic controller; the sit ends in the init pose.
 Frames: the left sole is the root; the right sole holds the pose it had relative to it when
 the motion started. The CoM moves to the middle of the soles (plus ``com_x_offset``) at
 ``height`` above the left sole; the torso stays upright. Arms and head hold their goals.
-Commands: ``stand`` (stand_module) and ``sit`` (sit_module). Parameters come from
-config/walking.yaml (``posture`` and ``kinematic_control``).
+Commands: ``stand`` (stand_module) and ``sit`` (sit_module). While a module holds its pose the
+legs' D gain is lowered as long as the IMU is calm (``QuietHold``). Parameters come from
+config/walking.yaml (``posture``, ``servo_gains`` and ``kinematic_control``).
 """
+import math
+
 import numpy as np
 
 from op3_manager.errors import CommandRefused
@@ -23,7 +26,8 @@ class CoMHeightMotion(MotionModule):
 
     command = None
 
-    def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, servo_gains=None):
+    def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, servo_gains=None,
+                 quiet_hold=None):
         super().__init__(name)
         self.duration = float(duration)
         self.height = float(height)
@@ -31,6 +35,8 @@ class CoMHeightMotion(MotionModule):
         self.settle_time = float(settle_time)
         self.kc_params = kinematic_control
         self.servo_gains = servo_gains
+        self.quiet_hold = quiet_hold   # {d, gyro_threshold, disturbed_time}: QuietHold's, or None
+        self._quiet = None
         self._motion = None
         self._requested = False
         self._holding = False
@@ -43,6 +49,8 @@ class CoMHeightMotion(MotionModule):
         self.leg_joints = robot.leg_joints
         if self.servo_gains:
             apply_servo_gains(self.result, self.servo_gains['legs'], self.leg_joints)
+            if self.quiet_hold:
+                self._quiet = QuietHold(self.servo_gains['legs'], self.control_cycle, **self.quiet_hold)
 
     def handle_command(self, command):
         if command != self.command:
@@ -52,6 +60,8 @@ class CoMHeightMotion(MotionModule):
 
     def on_module_enable(self):
         self._holding = False
+        if self._quiet is not None:
+            self._quiet.restart()
 
     def is_running(self):
         return self._requested or self._motion is not None
@@ -86,8 +96,12 @@ class CoMHeightMotion(MotionModule):
                 for name, state in self.result.items():
                     state.goal_position = dxls[name].goal_position
                 self._holding = True
+            if self._quiet is not None:
+                apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
             return
         m = self._motion
+        if self._quiet is not None:
+            apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
         m['t'] += self.control_cycle
         if m['t'] <= self.duration:
             s, ds = cubic_blend(m['t'], self.duration)
@@ -113,13 +127,50 @@ class CoMHeightMotion(MotionModule):
         self.publish_status(STATUS_INFO, '%s finished' % self.command)
 
 
+class QuietHold:
+    """The legs' gains while a pose is held: D lowered to ``d`` while the IMU is calm, the
+    configured gains (``legs``, {p, i, d} in Dynamixel units) for ``disturbed_time`` s after the
+    gyro's norm (rad/s, imu_link axes) last exceeded ``gyro_threshold``. Standing still, the legs'
+    D on the encoders' single-tick flips makes the servos buzz (the ground's push scatters by
+    2 mm); a push needs the full D at once (a backward push of 1.6 N s is survived with D 3000,
+    not with 2000 throughout). The gyro sees a push within a cycle or two."""
+
+    def __init__(self, legs, control_cycle, d, gyro_threshold, disturbed_time):
+        self.disturbed = dict(legs)
+        self.quiet = dict(legs, d=int(d))
+        self.gyro_threshold = float(gyro_threshold)
+        self.disturbed_cycles = max(int(round(float(disturbed_time) / float(control_cycle))), 1)
+        self.restart()
+
+    def restart(self):
+        """A new hold: calm until the gyro says otherwise."""
+        self._disturbed_left = 0   # cycles of the configured gains still to come
+
+    def gains(self, sensors):
+        """This cycle's leg gains from the IMU's gyro (``sensors``: gyro_x, gyro_y, gyro_z rad/s);
+        without a gyro reading, the configured gains (calm cannot be told from disturbed)."""
+        try:
+            rate = math.sqrt(sensors['gyro_x'] ** 2 + sensors['gyro_y'] ** 2 + sensors['gyro_z'] ** 2)
+        except KeyError:
+            return self.disturbed
+        if rate > self.gyro_threshold:
+            self._disturbed_left = self.disturbed_cycles
+        elif self._disturbed_left:
+            self._disturbed_left -= 1
+        return self.disturbed if self._disturbed_left else self.quiet
+
+
 def _posture_params(config, overrides, which):
     c = load_module_config(config, overrides)
     p = c['posture']
-    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset'), 'config/%s posture' % config)
+    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold'),
+               'config/%s posture' % config)
+    quiet = p.get('quiet_hold')
+    if quiet is not None:
+        check_keys(quiet, ('d', 'gyro_threshold', 'disturbed_time'), 'config/%s posture.quiet_hold' % config)
     return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'],
                 kinematic_control=c['kinematic_control'], com_x_offset=p['com_x_offset'], settle_time=p['settle_time'],
-                servo_gains=c['servo_gains'])
+                servo_gains=c['servo_gains'], quiet_hold=quiet)
 
 
 class StandModule(CoMHeightMotion):

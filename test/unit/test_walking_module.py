@@ -151,3 +151,23 @@ def test_a_stop_at_any_instant_leaves_a_state_the_mpc_captures(model, command, c
     """The instants of a stride where coarser ZMP blocks (1 then 5s; 1, 1, 2, 3, 4, 5) left a
     state no blocked ZMP could capture (the MPC's own state, on the in-memory backend)."""
     assert [stop_walk_at(model, command, k) for k in cycles] == [0] * len(cycles)
+
+
+def test_a_quiet_hold_lowers_the_legs_d_while_calm_and_restores_it_on_a_disturbance():
+    """QuietHold (posture.py) on synthetic gyro readings: calm -> the quiet D; one reading over
+    the threshold -> the configured gains for disturbed_time, counted from the last such
+    reading; then quiet again; a restart is calm."""
+    from op3_manager.modules.posture import QuietHold
+    legs = {'p': 1600, 'i': 0, 'd': 3000}
+    hold = QuietHold(legs, 0.008, d=2000, gyro_threshold=0.3, disturbed_time=0.04)
+
+    def gyro(x, y=0.0, z=0.0):
+        return {'gyro_x': x, 'gyro_y': y, 'gyro_z': z}
+    assert hold.gains(gyro(0.1, 0.1, 0.1)) == {'p': 1600, 'i': 0, 'd': 2000}      # norm 0.17: calm
+    assert hold.gains(gyro(0.2, 0.2, 0.2)) == legs                                # norm 0.35: disturbed
+    assert all(hold.gains(gyro(0.0)) == legs for _ in range(4))                  # 5 cycles of 0.04 s in all
+    assert hold.gains(gyro(0.0)) == {'p': 1600, 'i': 0, 'd': 2000}
+    hold.gains(gyro(-0.5))
+    hold.restart()
+    assert hold.gains(gyro(0.0))['d'] == 2000
+    assert hold.gains({}) == legs                 # no IMU: the configured gains
