@@ -25,21 +25,20 @@ TARGET_PROCESS_PYTHON_MS = 0.2
 
 
 def real_time_factor(model, use_bus):
-    """(real-time factor, wall s per cycle, the world's substeps' s per cycle (the joint states,
-    the firmware, the torques, PyBullet's step, the disturbances and the contact sums), PyBullet's
-    stepSimulation s per cycle)."""
+    """(real-time factor, wall s per cycle, the world's substep s per cycle (PyBullet's step with
+    the disturbances and the contact sums), PyBullet's stepSimulation s per cycle)."""
     hw = build_hardware(model, load_hardware_config())
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: 2048 for n in model.joint_names}
     for name, table in hw.servos.tables.items():
         goals[name] = table.get('goal_position')
-    run_substeps, stepped = hw.world.run_substeps, [0.0]
+    step, stepped = hw.world.substep, [0.0]
 
-    def timed_substeps(steps, torques_of):
+    def timed_step():
         start = time.perf_counter()
-        run_substeps(steps, torques_of)
+        step()
         stepped[0] += time.perf_counter() - start
-    hw.world.run_substeps = timed_substeps
+    hw.world.substep = timed_step
     physics = 0.0
     t0 = time.perf_counter()
     for _ in range(cycles):

@@ -26,14 +26,6 @@ class JointBackend:
         """Advance the physics by ``dt``."""
         raise NotImplementedError
 
-    def run_substeps(self, steps, torques_of):
-        """``steps`` substeps, each with the torques ``torques_of(positions, velocities)`` (N.m) of
-        the joints' state at its start (what the servos' firmware does every period)."""
-        for _ in range(steps):
-            positions, velocities = self.joint_states()
-            self.apply_torques(torques_of(positions, velocities))
-            self.substep()
-
     def end_cycle(self, cycle_dt):
         """Hook at the end of each control cycle (sensors, ground truth); default nothing."""
 

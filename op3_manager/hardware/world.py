@@ -186,30 +186,6 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self.time += self.dt
         self._add_pressure()
 
-    def run_substeps(self, steps, torques_of):
-        """JointBackend.run_substeps with PyBullet's calls made here, not through the per-substep
-        methods: the same calls in the same order, with less Python around them."""
-        body, joint_ids, client, count = self.body, self.joint_ids, self.client, len(self.joint_ids)
-        get_states, set_motors, torque_control = pybullet.getJointStates, pybullet.setJointMotorControlArray, \
-            pybullet.TORQUE_CONTROL
-        step, clock, fromiter, disturbances = pybullet.stepSimulation, time.perf_counter, np.fromiter, self.disturbances
-        positions, velocities = self.joint_states()
-        for k in range(steps):
-            if k:
-                states = get_states(body, joint_ids, physicsClientId=client)
-                positions = fromiter(map(_FIRST, states), float, count)
-                velocities = fromiter(map(_SECOND, states), float, count)
-            set_motors(body, joint_ids, torque_control, forces=torques_of(positions, velocities).tolist(),
-                       physicsClientId=client)
-            if disturbances.pending:
-                for wrench in disturbances.active(self.time):
-                    self._apply(wrench)
-            start = clock()
-            step(physicsClientId=client)
-            self._physics_seconds += clock() - start
-            self.time += self.dt
-            self._add_pressure()
-
     def _add_pressure(self):
         """Add this substep's ground contact forces to the cycle's sums (for the cycle's ZMP)."""
         feet, foot_of_link = self._foot_pressure, self._foot_of_link
