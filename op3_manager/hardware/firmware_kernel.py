@@ -29,6 +29,7 @@ CONSTANTS = 14
 # the rows of the peaks (the largest |speed| and |torque| met)
 PEAK_SPEED, PEAK_TORQUE = range(2)
 
+# the operating modes (the control table's operating_mode) the firmware tells apart
 POSITION_MODE = 3.0
 CURRENT_MODE = 0.0
 

@@ -17,9 +17,6 @@ import numpy as np
 from op3_manager.hardware import firmware_kernel as kernel
 
 PRESENT_ITEMS = ('present_position', 'present_velocity', 'present_current', 'present_pwm')
-POSITION_MODE = 3
-VELOCITY_MODE = 1
-CURRENT_MODE = 0
 
 
 class ServoBank:
@@ -74,7 +71,6 @@ class ServoBank:
         self._coulomb_speed = np.full(n, self.coulomb_speed)   # an array: array / array costs less than / a float
         self.at_limit_time = np.zeros(n)
         self._timing_overload = False   # some timer is above zero (else the watch has nothing to add)
-        self._ticks_per_rad = 1.0 / self.rad_per_tick
         self._arrays = {}
         self._refresh_all()
         for i, table in enumerate(self.tables):
@@ -115,7 +111,7 @@ class ServoBank:
         # the common case's shortcuts (x * 1 and x + 0 * I are x): every servo driving, no I gain
         c[kernel.ALL_DRIVING] = bool(np.all(p[kernel.DRIVING] == 1.0))
         c[kernel.ANY_I_GAIN] = bool(np.any(p[kernel.KPI] != 0.0))
-        c[kernel.ALL_POSITION_MODE] = bool(np.all(a['operating_mode'] == POSITION_MODE))
+        c[kernel.ALL_POSITION_MODE] = bool(np.all(a['operating_mode'] == kernel.POSITION_MODE))
 
     def _refresh(self, i, item_name):
         self.refresh_item(item_name, i)
