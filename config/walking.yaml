@@ -29,7 +29,7 @@ posture:
   sit_duration: 3.0          # s, back down to the init pose's CoM
   settle_time: 0.6           # s, the sit's final blend into the init pose
   com_x_offset: 0.0          # m, CoM ahead of the soles' middle when standing
-  quiet_hold:                # holding a pose (stood or sat): the legs' D gain lowered while the IMU is calm
+  quiet_hold:                # the stand and sit modules (motion and hold): the legs' D lowered while the IMU is calm
     d: 2000                  # Dynamixel units (servo_gains.legs.d otherwise): D 3000 on single-tick flips
                              # of the encoders makes the servos buzz at 500 Hz (docs/design-notes.md)
     gyro_threshold: 0.3      # rad/s, the gyro's norm above which the hold is disturbed (calm: under 0.12)

@@ -17,9 +17,9 @@ synchronous requests. Inputs and outputs are plain Python data, pickled over a p
 """
 import multiprocessing as mp
 import time
+from multiprocessing.reduction import ForkingPickler
 
 import numpy as np
-from multiprocessing.reduction import ForkingPickler
 
 from op3_manager.hardware.bus import BulkRead, BusStats
 from op3_manager.hardware.ground_truth import GroundTruth, pack_truth_sample, unpack_truth_sample

@@ -5,8 +5,8 @@ through the kinematic controller; the sit ends in the init pose.
 Frames: the left sole is the root; the right sole holds the pose it had relative to it when
 the motion started. The CoM moves to the middle of the soles (plus ``com_x_offset``) at
 ``height`` above the left sole; the torso stays upright. Arms and head hold their goals.
-Commands: ``stand`` (stand_module) and ``sit`` (sit_module). While a module holds its pose the
-legs' D gain is lowered as long as the IMU is calm (``QuietHold``). Parameters come from
+Commands: ``stand`` (stand_module) and ``sit`` (sit_module). While either runs (its motion and
+the hold after it) the legs' D gain is lowered as long as the IMU is calm (``QuietHold``). Parameters come from
 config/walking.yaml (``posture``, ``servo_gains`` and ``kinematic_control``).
 """
 import math
@@ -79,6 +79,8 @@ class CoMHeightMotion(MotionModule):
         return None
 
     def process(self, dxls, sensors):
+        if self._quiet is not None:
+            apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
         q = np.array([dxls[n].present_position for n in self.robot.joint_names])
         if self._requested:
             self._requested = False
@@ -96,12 +98,8 @@ class CoMHeightMotion(MotionModule):
                 for name, state in self.result.items():
                     state.goal_position = dxls[name].goal_position
                 self._holding = True
-            if self._quiet is not None:
-                apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
             return
         m = self._motion
-        if self._quiet is not None:
-            apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
         m['t'] += self.control_cycle
         if m['t'] <= self.duration:
             s, ds = cubic_blend(m['t'], self.duration)
@@ -128,12 +126,13 @@ class CoMHeightMotion(MotionModule):
 
 
 class QuietHold:
-    """The legs' gains while a pose is held: D lowered to ``d`` while the IMU is calm, the
+    """The legs' gains while a posture module runs: D lowered to ``d`` while the IMU is calm, the
     configured gains (``legs``, {p, i, d} in Dynamixel units) for ``disturbed_time`` s after the
     gyro's norm (rad/s, imu_link axes) last exceeded ``gyro_threshold``. Standing still, the legs'
     D on the encoders' single-tick flips makes the servos buzz (the ground's push scatters by
     2 mm); a push needs the full D at once (a backward push of 1.6 N s is survived with D 3000,
-    not with 2000 throughout). The gyro sees a push within a cycle or two."""
+    not with 2000 throughout). The gyro sees a push within a cycle or two. Lowered for the module's
+    motion too: a buzz that started at the full D goes on at the lower one."""
 
     def __init__(self, legs, control_cycle, d, gyro_threshold, disturbed_time):
         self.disturbed = dict(legs)
@@ -165,7 +164,7 @@ def _posture_params(config, overrides, which):
     p = c['posture']
     check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold'),
                'config/%s posture' % config)
-    quiet = p.get('quiet_hold')
+    quiet = p['quiet_hold']
     if quiet is not None:
         check_keys(quiet, ('d', 'gyro_threshold', 'disturbed_time'), 'config/%s posture.quiet_hold' % config)
     return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'],
