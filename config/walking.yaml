@@ -73,6 +73,14 @@ walking:
     early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's
     early_touchdown_below_plan: 0.008  # height and this far below its plan has touched down early: it is held
     early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
+  dcm_stabilizer:            # modules/dcm_stabilizer.py: the CoM target moved along the observer's DCM (an
+    enabled: false           # admittance). Off: it lowers the tilt under a 1 N s push and the largest push
+                             # survived in several cases (docs/design-notes.md, "The DCM stabilizer"); needs
+                             # step_adaptation (its observer)
+    gain: [0.8, 0.8]         # m of CoM target per m of DCM beyond the dead zone (forward, sideways)
+    dead_zone: [0.02, 0.005] # m (forward, sideways): undisturbed walks reach 1.5-2.2 cm forward
+    time_constant: 0.3       # s
+    max_offset: [0.005, 0.005]  # m (forward, sideways)
   slip_observer:             # modules/slip_observer.py: odometry follows a support sole sliding on the floor
     enabled: true            # (the IMU's acceleration against the leg chain, while walking)
     acc_noise: 0.05          # m/s^2 a cycle: the accelerometer and gravity leaking through its tilt

@@ -34,6 +34,7 @@ from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
 from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
+from op3_manager.modules.dcm_stabilizer import DcmStabilizer
 from op3_manager.modules.disturbance_observer import DisturbanceObserver
 from op3_manager.modules.footsteps import (GaitPlan, blend_angle, discounted_tails, gait_plan,
                                            sampled_zmp_boxes_and_centres, straight_plan, warm_up_walks)
@@ -80,6 +81,8 @@ class WalkState:
     observer: DisturbanceObserver = None   # with step adaptation
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (step adaptation)
+    stabilizer: DcmStabilizer = None   # with dcm_stabilizer
+    com_offset: np.ndarray = field(default_factory=lambda: np.zeros(2))   # m, odom: the stabilizer's last
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
     #                                                      from its early touch-down
@@ -333,6 +336,8 @@ class WalkingModule(MotionModule):
         o = self.p.observer
         self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles, o.velocity_filter,
                                                  o.bias_time_constant)
+        if self.p.dcm_stabilizer.enabled:
+            self.walk.stabilizer = DcmStabilizer(self.p.dcm_stabilizer, self.control_cycle)
         self._sample_plan(0)
         self.walk.replanned_phase = 0
         self.walk.touchdown = None
@@ -494,6 +499,13 @@ class WalkingModule(MotionModule):
         com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])
         phase = self.plan.phase_at(self.walk.t)
         root, other_pose, other_vel = self._feet_targets(phase, q)
+        # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
+        com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
+        if self.walk.stabilizer is not None and self.walk.disturbance is not None:
+            offset, rate = self.walk.stabilizer.update(self.walk.disturbance.dcm, yaw_of(self.walk.feet[root.side]))
+            self.walk.com_offset = offset.copy()
+            com_ref[:2] += offset
+            com_vel[:2] += rate
         self.odom.follow_support(q, _imu_quaternion(sensors), _specific_force(sensors), root.side)
         weight = 1.0
         if phase.kind == 'ds':  # the share of the weight on the root foot, from where the ZMP is
@@ -502,8 +514,6 @@ class WalkingModule(MotionModule):
             weight = float(np.clip(1.0 - along, 0.0, 1.0))
         # the torso faces between the feet (turning steps turn it half a step at a time)
         torso_yaw = blend_angle(yaw_of(self.walk.feet[root.side]), yaw_of(other_pose), 0.5)
-        # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
-        com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
         legs = self.ik.step(q, self.control_cycle, TaskTargets(root.side, self.walk.feet[root.side], com_ref, com_vel,
                                                                other_pose, other_vel, torso_yaw=torso_yaw,
                                                                support_weight=weight, com_acceleration=com_acc,
@@ -553,8 +563,10 @@ class WalkingModule(MotionModule):
             before = measured_com(self.kin.support_com(q, walk.observed_root), walk.feet[walk.observed_root], imu)
             walk.observer.rebase(com[:2] - before[:2])
         walk.observed_root = root.side
-        position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]])
+        position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]]) + walk.com_offset
         velocity = np.array([walk.lip_state[0][1], walk.lip_state[1][1]])
+        if walk.stabilizer is not None:
+            velocity = velocity + walk.stabilizer.velocity
         walk.disturbance = walk.observer.update(com[:2], position, velocity)
 
     def _adapt_step(self):
