@@ -25,8 +25,10 @@ def sole_corners(sole_pose, sole_size):
 
 
 def convex_hull(points):
-    """Counter-clockwise convex hull of 2D points (Andrew's monotone chain)."""
-    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+    """Counter-clockwise convex hull of 2D points (Andrew's monotone chain), (m, 2). The points
+    as Python floats: sorting and comparing numpy scalars costs ten times as much for the 8
+    corners of two soles, and the arithmetic is the same double precision."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float).tolist()))
     if len(pts) <= 2:
         return np.array(pts)
 
@@ -37,7 +39,7 @@ def convex_hull(points):
                 out.pop()
             out.append(p)
         return out
-    lower, upper = half(pts), half(list(reversed(pts)))
+    lower, upper = half(pts), half(pts[::-1])
     return np.array(lower[:-1] + upper[:-1])
 
 
@@ -53,7 +55,7 @@ def signed_distance(polygon, point):
     """Distance (m) from point to the polygon's boundary: negative inside, positive outside.
     ``polygon``: (n, 2) counter-clockwise vertices (as convex_hull gives them). Plain floats:
     for the 4 to 8 vertices of a support polygon numpy's per-call cost would dominate."""
-    vertices = [(float(x), float(y)) for x, y in np.asarray(polygon, dtype=float)[:, :2]]
+    vertices = [tuple(v) for v in np.asarray(polygon, dtype=float)[:, :2].tolist()]
     px, py = float(point[0]), float(point[1])
     inside = True
     best = math.inf
