@@ -36,7 +36,6 @@ def _rotate(vector, yaw):
 class DcmStabilizer:
     def __init__(self, params, dt):
         """``params`` a DcmStabilizerParams, ``dt`` (s) the control cycle."""
-        self.p = params
         self.dt = float(dt)
         self.rate = 1.0 if params.time_constant <= 0.0 else min(1.0, self.dt / float(params.time_constant))
         self.gain = np.asarray(params.gain, dtype=float)

@@ -82,7 +82,6 @@ class WalkState:
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (step adaptation)
     stabilizer: DcmStabilizer = None   # with dcm_stabilizer
-    com_offset: np.ndarray = field(default_factory=lambda: np.zeros(2))   # m, odom: the stabilizer's last
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
     #                                                      from its early touch-down
@@ -499,11 +498,11 @@ class WalkingModule(MotionModule):
         com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])
         phase = self.plan.phase_at(self.walk.t)
         root, other_pose, other_vel = self._feet_targets(phase, q)
-        # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward)
+        # the LIP's CoM acceleration eta^2 (c - z), world axes (for the deflection feed-forward),
+        # of the LIP's own CoM: before the stabilizer's offset
         com_acc = np.append(self.lip.eta ** 2 * (com_ref[:2] - zmp), 0.0)
         if self.walk.stabilizer is not None and self.walk.disturbance is not None:
             offset, rate = self.walk.stabilizer.update(self.walk.disturbance.dcm, yaw_of(self.walk.feet[root.side]))
-            self.walk.com_offset = offset.copy()
             com_ref[:2] += offset
             com_vel[:2] += rate
         self.odom.follow_support(q, _imu_quaternion(sensors), _specific_force(sensors), root.side)
@@ -563,9 +562,10 @@ class WalkingModule(MotionModule):
             before = measured_com(self.kin.support_com(q, walk.observed_root), walk.feet[walk.observed_root], imu)
             walk.observer.rebase(com[:2] - before[:2])
         walk.observed_root = root.side
-        position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]]) + walk.com_offset
+        position = np.array([walk.lip_state[0][0], walk.lip_state[1][0]])
         velocity = np.array([walk.lip_state[0][1], walk.lip_state[1][1]])
-        if walk.stabilizer is not None:
+        if walk.stabilizer is not None:   # the command sent last cycle held the stabilizer's offset
+            position = position + walk.stabilizer.offset
             velocity = velocity + walk.stabilizer.velocity
         walk.disturbance = walk.observer.update(com[:2], position, velocity)
 

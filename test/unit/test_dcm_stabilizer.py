@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 
+from op3_manager.evaluation.push_recovery import PushCase, run_trial
 from op3_manager.modules.dcm_stabilizer import DcmStabilizer, DcmStabilizerParams
 from op3_manager.modules.disturbance_observer import DisturbanceObserver
 
@@ -79,7 +80,6 @@ def test_the_observer_given_the_offset_command_sees_only_the_push():
 def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
     """Walking 0.8 m forward, 1.0 N s to the right at 30 % of a left support (the ground truth's
     tilt; 2026-12-18: 7.00 deg without, 6.37 with the configured law switched on)."""
-    from op3_manager.evaluation.push_recovery import PushCase, run_trial
     case = PushCase('forward, right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3)
     without = run_trial(case, 1.0)
     with_it = run_trial(case, 1.0, walking_overrides={'walking': {'dcm_stabilizer': {'enabled': True}}})
