@@ -75,8 +75,8 @@ walking:
     early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
   dcm_stabilizer:            # modules/dcm_stabilizer.py: the CoM target moved along the observer's DCM (an
     enabled: false           # admittance). Off: it lowers the tilt under a 1 N s push and the largest push
-                             # survived in several cases (docs/design-notes.md, "The DCM stabilizer"); needs
-                             # step_adaptation (its observer)
+                             # survived in several cases (docs/design-notes.md, "The DCM stabilizer"); it
+                             # follows the observer's DCM, with or without step_adaptation
     gain: [0.8, 0.8]         # m of CoM target per m of DCM beyond the dead zone (forward, sideways)
     dead_zone: [0.02, 0.005] # m (forward, sideways): undisturbed walks reach 1.5-2.2 cm forward
     time_constant: 0.3       # s

@@ -78,7 +78,7 @@ class WalkState:
     unsolved: int = 0               # MPC solves that did not converge
     estimator: CoMEstimator = None
     estimated: tuple = None         # this cycle's estimate (position, velocity), when one is used
-    observer: DisturbanceObserver = None   # with step adaptation
+    observer: DisturbanceObserver = None   # with step adaptation or the DCM stabilizer
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (step adaptation)
     stabilizer: DcmStabilizer = None   # with dcm_stabilizer
@@ -332,9 +332,10 @@ class WalkingModule(MotionModule):
         self.walk.unsolved = 0
         self.walk.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
                                            self.p.bias_time_constant)
-        o = self.p.observer
-        self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles, o.velocity_filter,
-                                                 o.bias_time_constant)
+        if self.p.step_adaptation.enabled or self.p.dcm_stabilizer.enabled:   # both follow its disturbance
+            o = self.p.observer
+            self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles,
+                                                     o.velocity_filter, o.bias_time_constant)
         if self.p.dcm_stabilizer.enabled:
             self.walk.stabilizer = DcmStabilizer(self.p.dcm_stabilizer, self.control_cycle)
         self._sample_plan(0)
@@ -488,11 +489,12 @@ class WalkingModule(MotionModule):
         if self.p.mpc_state in ('measured', 'estimated'):
             self._estimate(q, sensors)
             self._measured_state()
-        if self.p.step_adaptation.enabled and _imu_quaternion(sensors) is not None:
+        if self.walk.observer is not None and _imu_quaternion(sensors) is not None:
             # without an IMU (the in-memory backend) nothing measures the torso's tilt, and its
             # ideal servos do not lag: the observer's model is the physical robot's
             self._observe(q, sensors)
-            self._adapt_step()
+            if self.p.step_adaptation.enabled:
+                self._adapt_step()
         zmp, zmp_ref = self._mpc()
         com_ref = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0], self.walk.com_height])
         com_vel = np.array([self.walk.lip_state[0][1], self.walk.lip_state[1][1], 0.0])

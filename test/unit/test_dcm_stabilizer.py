@@ -85,3 +85,15 @@ def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
     with_it = run_trial(case, 1.0, walking_overrides={'walking': {'dcm_stabilizer': {'enabled': True}}})
     assert without.survived and with_it.survived, (without.reason, with_it.reason)
     assert with_it.max_tilt_deg < without.max_tilt_deg - 0.4, (with_it.max_tilt_deg, without.max_tilt_deg)
+
+
+def test_without_the_step_adaptation_it_still_acts():
+    """The observer runs for the stabilizer alone: the same push with the step adaptation off
+    (2026-12-18: 8.38 deg without the stabilizer, 7.52 with it)."""
+    case = PushCase('forward, right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3)
+    fixed_steps = {'step_adaptation': {'enabled': False}}
+    without = run_trial(case, 1.0, walking_overrides={'walking': fixed_steps})
+    with_it = run_trial(case, 1.0, walking_overrides={'walking': dict(fixed_steps, dcm_stabilizer={'enabled': True})})
+    assert without.survived and with_it.survived, (without.reason, with_it.reason)
+    assert not with_it.details['adapted']
+    assert with_it.max_tilt_deg < without.max_tilt_deg - 0.4, (with_it.max_tilt_deg, without.max_tilt_deg)
