@@ -80,7 +80,7 @@ class WalkState:
     estimated: tuple = None         # this cycle's estimate (position, velocity), when one is used
     observer: DisturbanceObserver = None   # with step adaptation or the DCM stabilizer
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
-    disturbance: object = None      # this cycle's Disturbance (step adaptation)
+    disturbance: object = None      # this cycle's Disturbance (the observer's)
     stabilizer: DcmStabilizer = None   # with dcm_stabilizer
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held

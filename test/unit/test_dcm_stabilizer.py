@@ -11,6 +11,8 @@ from op3_manager.modules.disturbance_observer import DisturbanceObserver
 
 DT = 0.008
 OMEGA = math.sqrt(9.81 / 0.231)
+# walking 0.8 m forward, pushed toward the swing foot early in a single support
+TOWARD_THE_SWING_FOOT = PushCase('forward, right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3)
 
 
 def _stabilizer(time_constant=0.0, gain=(0.8, 0.5), dead_zone=(0.02, 0.005), max_offset=(0.005, 0.01)):
@@ -80,9 +82,9 @@ def test_the_observer_given_the_offset_command_sees_only_the_push():
 def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
     """Walking 0.8 m forward, 1.0 N s to the right at 30 % of a left support (the ground truth's
     tilt; 2026-12-18: 7.00 deg without, 6.37 with the configured law switched on)."""
-    case = PushCase('forward, right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3)
-    without = run_trial(case, 1.0)
-    with_it = run_trial(case, 1.0, walking_overrides={'walking': {'dcm_stabilizer': {'enabled': True}}})
+    without = run_trial(TOWARD_THE_SWING_FOOT, 1.0)
+    with_it = run_trial(TOWARD_THE_SWING_FOOT, 1.0,
+                        walking_overrides={'walking': {'dcm_stabilizer': {'enabled': True}}})
     assert without.survived and with_it.survived, (without.reason, with_it.reason)
     assert with_it.max_tilt_deg < without.max_tilt_deg - 0.4, (with_it.max_tilt_deg, without.max_tilt_deg)
 
@@ -90,10 +92,10 @@ def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
 def test_without_the_step_adaptation_it_still_acts():
     """The observer runs for the stabilizer alone: the same push with the step adaptation off
     (2026-12-18: 8.38 deg without the stabilizer, 7.52 with it)."""
-    case = PushCase('forward, right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3)
     fixed_steps = {'step_adaptation': {'enabled': False}}
-    without = run_trial(case, 1.0, walking_overrides={'walking': fixed_steps})
-    with_it = run_trial(case, 1.0, walking_overrides={'walking': dict(fixed_steps, dcm_stabilizer={'enabled': True})})
+    without = run_trial(TOWARD_THE_SWING_FOOT, 1.0, walking_overrides={'walking': fixed_steps})
+    with_it = run_trial(TOWARD_THE_SWING_FOOT, 1.0,
+                        walking_overrides={'walking': dict(fixed_steps, dcm_stabilizer={'enabled': True})})
     assert without.survived and with_it.survived, (without.reason, with_it.reason)
     assert not with_it.details['adapted']
     assert with_it.max_tilt_deg < without.max_tilt_deg - 0.4, (with_it.max_tilt_deg, without.max_tilt_deg)
