@@ -9,7 +9,7 @@ import numpy as np
 from common import write_result
 from op3_manager import config as cfg
 from op3_manager.framework.manager import Manager
-from op3_manager.framework.platform_jitter import idle_loop_period_error
+from op3_manager.framework.platform_jitter import loop_period_error
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
 from op3_manager.robot.model import RobotModel
 
@@ -49,7 +49,7 @@ def main():
     realtime = run(model, True, seconds)
     error = np.abs(np.asarray(realtime.all['deadline_error']))
     clock_settings = cfg.load_yaml('manager.yaml')['manager']['realtime_clock']
-    idle = idle_loop_period_error(0.008, int(seconds / 0.008 / 4), **clock_settings)   # the manager's clock policy
+    idle = loop_period_error(0.008, int(seconds / 0.008 / 4), **clock_settings)   # the manager's clock policy
     write_result('manager', {
         'overhead_three_trivial_modules': ms(overhead),
         'overhead_target_p50_ms': 0.3,
@@ -57,7 +57,7 @@ def main():
         'realtime_period_error': ms(error),
         'realtime_overruns': realtime.overruns,
         'realtime_skipped_cycles': realtime.skipped,
-        'idle_loop_period_error_same_machine': ms(idle),
+        'loop_period_error_same_machine': ms(idle),
         'period_error_target_p99_ms': 0.2,
         'meets_overhead_target': float(np.percentile(overhead, 50)) * 1e3 < 0.3,
         'meets_period_target': float(np.percentile(error, 99)) * 1e3 < 0.2,

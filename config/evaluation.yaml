@@ -30,6 +30,10 @@ targets:
 # How a real-time run's period is judged from its stamps (op3_manager/evaluation/realtime.py).
 realtime:
   p50_error: 0.0002          # s: median |period - 8 ms|
-  p99_error: 0.001           # s: p99 |period - 8 ms| (judged where an idle loop meets it)
+  p99_error: 0.001           # s: a period further than this from 8 ms is late
+  late_fraction: 0.01        # of the periods: the manager's own late ones (its p99 under p99_error)
+  floor_work: 0.002          # s of computation per cycle of the floor loop (the manager's cycle p50: 1.8 ms)
+  floor_exposure: 2.0        # late periods allowed per late one of the floor loop (manager + hardware process)
+  judgeable_floor_fraction: 0.02  # a floor loop late more often than this: the tail cannot be judged
   min_cycles_fraction: 0.8   # of the window's cycles: the manager kept cycling
   period_resolution: 0.000001  # s a period may lose to the stamps' rounding (nanoseconds, as floats)
