@@ -3,7 +3,8 @@ from op3_manager.errors import ConfigError
 from op3_manager.hardware.bus import DynamixelBus
 from op3_manager.hardware.interface import HardwareInterface
 from op3_manager.hardware.joint_backend import RigidJointBackend
-from op3_manager.hardware.simulated_servos import SimulatedServos, load_device
+from op3_manager.hardware.device import load_device
+from op3_manager.hardware.simulated_servos import SimulatedServos
 
 
 class Hardware(HardwareInterface):

@@ -24,9 +24,8 @@ import numpy as np
 from op3_manager.hardware.bus import BulkRead, BusStats
 from op3_manager.hardware.ground_truth import GroundTruth, pack_truth_sample, unpack_truth_sample
 from op3_manager.hardware.interface import HardwareInterface, SimulatedWorld
-from op3_manager.hardware.local import build_hardware
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
-from op3_manager.hardware.simulated_servos import load_device
+from op3_manager.hardware.device import load_device
 from op3_manager.hardware.units import Units
 
 
@@ -44,6 +43,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
     # the simulator stands in for servos that on the robot compute on their own: it must not
     # take the CPU from the manager's loop when that wakes up at its deadline
     os.nice(int(hw_cfg.get('process', {}).get('nice', 0)))
+    from op3_manager.hardware.local import build_hardware  # the firmware: only this process needs it
     from op3_manager.robot.model import RobotModel
     model = RobotModel.load(model_config)
     hw = build_hardware(model, hw_cfg, backend=backend, initial_q=initial_q, gui=hw_cfg['world'].get('gui', False))

@@ -6,16 +6,11 @@ present_* items, which the bus samples.
 """
 import numpy as np
 
-from op3_manager import config as cfg
 from op3_manager.errors import ConfigError, ControlTableError
+from op3_manager.hardware.device import load_device
 from op3_manager.hardware.control_table import ControlTableLayout, TableBank
 from op3_manager.hardware.servo import ServoBank
 from op3_manager.hardware.units import Units
-
-
-def load_device(servo_cfg):
-    """The servo model's device description (config/<device>.yaml)."""
-    return cfg.load_yaml(servo_cfg['device'])
 
 
 def make_control_tables(model, device, servo_cfg):

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.signal import lfilter
 
 from op3_manager.robot.kinematics import wrap_angle
 
@@ -258,14 +257,24 @@ def sampled_zmp_boxes(plan, delta, extra_samples, half_sizes, start=0):
 def discounted_tails(samples, decay):
     """tail[k] = sum_i (1 - decay) decay^i samples[k + i], the last sample held forever
     (the anticipative tail of IS-MPC), for every k, by the backward recursion
-    tail[k] = (1 - decay) samples[k] + decay tail[k + 1] (run as a first-order filter)."""
+    tail[k] = (1 - decay) samples[k] + decay tail[k + 1], column by column in Python floats
+    (the same operations, to the bit, as the first-order filter it replaced; scipy.signal
+    cost every process that walks 0.9 s of import)."""
     samples = np.asarray(samples, dtype=float)
-    backward = samples[::-1]
-    tails = np.empty_like(backward)
-    tails[0] = backward[0]
-    if len(backward) > 1:
-        tails[1:], _ = lfilter([1.0 - decay], [1.0, -decay], backward[1:], axis=0, zi=(decay * backward[0])[None, ...])
-    return tails[::-1]
+    tails = np.empty(samples.shape)
+    if samples.shape[0] == 0:
+        return tails
+    keep = 1.0 - decay
+    columns, out = samples.reshape(samples.shape[0], -1), tails.reshape(samples.shape[0], -1)
+    for j in range(columns.shape[1]):
+        backward = columns[::-1, j].tolist()
+        tail = backward[0]
+        result = [tail]
+        for sample in backward[1:]:
+            tail = keep * sample + decay * tail
+            result.append(tail)
+        out[::-1, j] = result
+    return tails
 
 
 def _middle(a, b):

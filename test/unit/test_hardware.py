@@ -7,7 +7,7 @@ import pytest
 from op3_manager.hardware.control_table import ControlTable, ControlTableError, ControlTableLayout, TableBank
 from op3_manager.hardware import firmware_kernel as kernel
 from op3_manager.hardware.factory import build_hardware, load_hardware_config
-from op3_manager.hardware.simulated_servos import load_device
+from op3_manager.hardware.device import load_device
 from op3_manager.hardware.units import Units
 from op3_manager.robot.support import signed_distance, support_polygon
 
