@@ -1,6 +1,7 @@
 """Sum the JUnit results of one test run and print the closing line.
 
-pytest writes ``pytest.xml``; each rostest suite writes ``op3_manager/rostest-<suite>.xml``
+pytest writes ``pytest.xml`` (and ``pytest-trials.xml``, the push trials run beside it); each
+rostest suite writes ``op3_manager/rostest-<suite>.xml``
 (its test cases aggregated from the test nodes). Exit code 1 when anything failed or errored,
 or when no test ran at all. ``--suite DIR NAME`` prints one suite's counts. Suites named after the
 folder died without results: each one failure.
@@ -56,16 +57,25 @@ def rostest_counts(summary_path):
     return totals
 
 
+def pytest_files(results_dir):
+    """The unit tests' JUnit files (the two processes they run in)."""
+    return sorted(glob.glob(os.path.join(results_dir, 'pytest*.xml')))
+
+
+def summed(counts):
+    return tuple(sum(column) for column in zip((0, 0, 0), *counts))
+
+
 def suite_line(results_dir, name):
     """'N passed[, N skipped]' of one suite (pytest, or a rostest suite by its name)."""
     if name == 'pytest':
-        counts = suite_counts(os.path.join(results_dir, 'pytest.xml'))
+        counts = summed(suite_counts(path) for path in pytest_files(results_dir))
     else:
         paths = glob.glob(os.path.join(results_dir, '**', 'rostest-%s.xml' % name), recursive=True)
         counts = rostest_counts(paths[0]) if paths else (0, 0, 0)
     line = '%d passed' % counts[0]
     if counts[2]:
-        files = [os.path.join(results_dir, 'pytest.xml')] if name == 'pytest' else [
+        files = pytest_files(results_dir) if name == 'pytest' else [
             node_file for node_file, _ in node_results(paths[0]) if os.path.exists(node_file)]
         reasons = [skip.get('message', '') for path in files for skip in ET.parse(path).getroot().iter('skipped')]
         line += ', %d skipped: %s' % (counts[2], '; '.join(r.strip() for r in reasons if r.strip()))
@@ -73,8 +83,7 @@ def suite_line(results_dir, name):
 
 
 def main(results_dir, broken_suites):
-    pytest_file = os.path.join(results_dir, 'pytest.xml')
-    totals = list(suite_counts(pytest_file)) if os.path.exists(pytest_file) else [0, 0, 0]
+    totals = list(summed(suite_counts(path) for path in pytest_files(results_dir)))
     for path in sorted(glob.glob(os.path.join(results_dir, '**', 'rostest-*.xml'), recursive=True)):
         try:
             counts = rostest_counts(path)

@@ -27,8 +27,23 @@ run_suite() {  # name, command...: one line, the output when it failed
   return 1
 }
 
-run_suite pytest python -m pytest -q -p no:cacheprovider test/unit --junitxml="$results/pytest.xml" \
-  ${PYTEST_ARGS:-} || status=1
+# the unit tests in two processes (the machine has two cores): the push trials on the physics
+# (two files, over half of the unit tests' time) beside all the others
+trial_files=(test/unit/test_dcm_stabilizer.py test/unit/test_step_adaptation.py)
+unit_tests() {
+  # shellcheck disable=SC2086
+  python -m pytest -q -p no:cacheprovider "${trial_files[@]}" --junitxml="$results/pytest-trials.xml" \
+    ${PYTEST_ARGS:-} >"$results/pytest-trials.log" 2>&1 &
+  local trials=$! others=0 trials_status=0
+  # shellcheck disable=SC2086
+  python -m pytest -q -p no:cacheprovider test/unit "${trial_files[@]/#/--ignore=}" \
+    --junitxml="$results/pytest.xml" ${PYTEST_ARGS:-} || others=$?
+  wait "$trials" || trials_status=$?
+  sed 's/^/  (push trials) /' "$results/pytest-trials.log"
+  [ "$trials_status" -eq 5 ] && trials_status=0   # PYTEST_ARGS selected none of the trials
+  [ "$others" -eq 0 ] && [ "$trials_status" -eq 0 ]
+}
+run_suite pytest unit_tests || status=1
 
 for suite in test/ros/*.test; do
   [ -e "$suite" ] || continue
