@@ -16,6 +16,7 @@ def load_hardware_config(override=None):
     return cfg.merged(cfg.load_yaml('hardware.yaml')['hardware'], override or {})
 
 
-def build_hardware_process(model, hw_cfg, backend='pybullet', initial_q=None):
-    """The same hardware in a process of its own (physics overlaps the manager's work)."""
-    return HardwareProcess(model, hw_cfg, backend=backend, initial_q=initial_q)
+def build_hardware_process(model, hw_cfg, backend='pybullet', initial_q=None, wait=True):
+    """The same hardware in a process of its own (physics overlaps the manager's work); ``wait``
+    False: returns once the process is started (HardwareProcess.wait_ready)."""
+    return HardwareProcess(model, hw_cfg, backend=backend, initial_q=initial_q, wait=wait)

@@ -59,6 +59,11 @@ class HardwareInterface(abc.ABC):
         cycle answered: the floor of a lockstep cycle (None without a physics engine)."""
         return None
 
+    def wait_ready(self):
+        """Return once the hardware answers (a process of its own may still be loading the
+        robot); raises if it cannot start. Hardware in the manager's process is ready at once."""
+        return None
+
     @abc.abstractmethod
     def close(self):
         """Release the simulator (and its process)."""

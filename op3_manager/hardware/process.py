@@ -116,10 +116,9 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
 class ProcessBus:
     """The manager-side bus: writes are queued locally and shipped with the cycle request."""
 
-    def __init__(self, owner, tables, names, read_items):
+    def __init__(self, owner, tables):
         self._owner = owner
         self.tables = tables
-        self._names, self._items = tuple(names), tuple(read_items)   # the bulk read's joints and items
         self._writes = []
         self.write_errors = []
         self.stats = BusStats()
@@ -135,7 +134,8 @@ class ProcessBus:
 
     def bulk_read(self):
         rows, lost, errors = self._owner.latest()['read']
-        return BulkRead(self._names, self._items, rows, lost, errors)
+        names, items = self._owner.read_layout   # the bulk read's joints and items
+        return BulkRead(names, items, rows, lost, errors)
 
     def cycle(self, period):
         writes, self._writes = self._writes, []
@@ -146,9 +146,8 @@ class ProcessWorld(SimulatedWorld):
     """The manager-side world: the latest IMU and ground truth; the other calls are requests
     to the world in the hardware process (they act from the first cycle not yet simulated)."""
 
-    def __init__(self, owner, truth_model):
+    def __init__(self, owner):
         self._owner = owner
-        self._truth_model = truth_model
         self._truth = (None, None)   # (the packed TruthSample, its GroundTruth) last made
         self._imu = (None, None)     # (the IMU's readings as sent, as arrays) last made
 
@@ -167,7 +166,7 @@ class ProcessWorld(SimulatedWorld):
         if isinstance(sample, GroundTruth):   # made in the process, while it waited for the manager
             return sample
         if self._truth[0] is not sample:
-            self._truth = (sample, self._truth_model.truth(unpack_truth_sample(sample)))
+            self._truth = (sample, self._owner.truth_model.truth(unpack_truth_sample(sample)))
         return self._truth[1]
 
     def reset(self, q):
@@ -191,7 +190,12 @@ class ProcessWorld(SimulatedWorld):
 
 
 class HardwareProcess(HardwareInterface):
-    def __init__(self, model, hw_cfg, backend='pybullet', initial_q=None):
+    """The manager's side of the hardware process. ``wait`` False: the constructor returns as
+    soon as the process is started, so that the caller builds its own part (the modules: 1 s)
+    while the process imports and loads the robot (2 s); ``wait_ready()`` (or the first use of
+    the bus or the world) then waits for the process's first reply."""
+
+    def __init__(self, model, hw_cfg, backend='pybullet', initial_q=None, wait=True):
         device = load_device(hw_cfg['servo'])
         layout = ControlTableLayout(device['control_table'])
         # tables with the layout only, for the controller's validation of raw writes
@@ -201,12 +205,28 @@ class HardwareProcess(HardwareInterface):
         self._proc = ctx.Process(target=_serve, args=(child, model.config, hw_cfg, backend, initial_q), daemon=True)
         self._proc.start()
         self._pending = False
-        kind, self._latest = self._conn.recv()
+        self._latest = None          # the last reply; None until the process's first ('ready')
+        self.read_layout = None      # (joint names, items) of the process's bulk read
+        self.truth_model = None      # what makes a GroundTruth of the process's packed samples
+        self.bus = ProcessBus(self, tables)
+        self.units = Units(device)
+        self.world = ProcessWorld(self)
+        if wait:
+            self.wait_ready()
+
+    def wait_ready(self):
+        """Wait for the process's first reply (it has loaded the robot); raises if it died."""
+        if self._latest is not None:
+            return
+        try:
+            kind, ready = self._conn.recv()
+        except EOFError:
+            kind, ready = None, None
         if kind != 'ready':
             raise RuntimeError('the hardware process did not start')
-        self.bus = ProcessBus(self, tables, *self._latest.pop('read_layout'))
-        self.units = Units(device)
-        self.world = ProcessWorld(self, self._latest.pop('truth_model'))
+        self.read_layout = ready.pop('read_layout')
+        self.truth_model = ready.pop('truth_model')
+        self._latest = ready
 
     def start_cycle(self, writes, period):
         self.latest()  # one cycle in flight at a time
@@ -216,17 +236,19 @@ class HardwareProcess(HardwareInterface):
     def compute_time(self):
         """Seconds the hardware process spent simulating the last cycle received (physics,
         firmware, bus and the reply), or None before the first."""
-        return self._latest.get('compute')
+        return self.finished().get('compute')
 
     def physics_time(self):
-        return self._latest.get('physics')
+        return self.finished().get('physics')
 
     def finished(self):
-        """The reply of the last cycle already received (no wait)."""
+        """The reply of the last cycle already received (no wait, but for the first reply)."""
+        self.wait_ready()
         return self._latest
 
     def latest(self):
         """The reply of the last cycle (waits for it if the cycle is still running)."""
+        self.wait_ready()
         if self._pending:
             _, self._latest = self._conn.recv()
             self._pending = False

@@ -79,6 +79,7 @@ class ManagerNode:
         self._ini_pose = None         # (robot time, the joints' owners when it was scheduled)
         if self.manager_cfg.get('ini_pose_at_start'):
             self._schedule_ini_pose()
+        self.hardware.wait_ready()   # the hardware process's first reply: it has loaded the robot
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
                     % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
                        list(self.controller.modules)))
@@ -93,7 +94,8 @@ class ManagerNode:
         if not self.manager_cfg.get('realtime', False):
             # lockstep: the manager waits for the physics anyway; no reason to slow it down
             hw_cfg.setdefault('process', {})['nice'] = 0
-        return build_hardware_process(self.model, hw_cfg)
+        # the process loads the robot (2 s) while this one builds its modules and topics (1 s)
+        return build_hardware_process(self.model, hw_cfg, wait=False)
 
     def _advertise(self, topics):
         """The ROBOTIS topics the node publishes (and /clock in lockstep)."""
