@@ -85,10 +85,20 @@ def start_up_seconds():
     return float(manager['ini_pose_delay']) + float(base['params']['move_time'])
 
 
-def wait_for_robot_time(stamped, seconds, timeout):
+def wait_for_robot_time(stamped, seconds, timeout, start=0):
     """Wait (wall-clock ``timeout``) until a Collector of stamped messages holds one stamped at
-    or after ``seconds`` of robot time; True if it came."""
-    return stamped.wait_for(lambda m: m.header.stamp.to_sec() >= seconds, timeout) is not None
+    or after ``seconds`` of robot time (looking from message ``start`` on); True if it came."""
+    return stamped.wait_for(lambda m: m.header.stamp.to_sec() >= seconds, timeout, start) is not None
+
+
+def wait_robot_seconds(stamped, seconds, timeout=60.0):
+    """Wait until ``seconds`` of robot time have passed since the last message of ``stamped``
+    (a Collector of stamped messages): a settling time that is the same however fast the machine
+    runs a lockstep launch, as a wall-clock sleep is not. True if it came within ``timeout``."""
+    start = max(stamped.count() - 1, 0)
+    last = stamped.last()
+    since = 0.0 if last is None else last.header.stamp.to_sec()
+    return wait_for_robot_time(stamped, since + seconds, timeout, start)
 
 
 def walk_under_way(client, goal, steps, timeout=200.0):

@@ -11,7 +11,6 @@ new goal is refused while the robot lies fallen, and the manager keeps cycling. 
 """
 import json
 import math
-import time
 import unittest
 
 import actionlib
@@ -23,7 +22,8 @@ from std_srvs.srv import Empty
 
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, tilt_deg, walk_under_way
+from op3_manager.ros.testing import (Collector, StatusWatcher, run_rostest_case, tilt_deg, wait_for_robot_time,
+                                     wait_robot_seconds, walk_under_way)
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 from op3_manager.tools.push import link_com
 from op3_manager.tools.walk_to import goal_message
@@ -70,7 +70,7 @@ class Fall(unittest.TestCase):
               % (TILT_LIMIT_DEG, crossed.header.stamp.to_sec(), detected.header.stamp.to_sec(), delay,
                  detected.status_msg))
         self.assertLessEqual(delay, DETECTION_S)
-        time.sleep(1.0)
+        self.assertTrue(wait_robot_seconds(self.torso, 1.0))   # the safe state taken
         self.assertEqual(set(self.modules.last().module_name), {'fall_guard'})
         start = self.present.count()
         self.assertTrue(self.present.wait_count(start + 100, 30.0), 'the manager stopped cycling')
@@ -84,14 +84,17 @@ class Fall(unittest.TestCase):
     def test_b_after_a_reset_a_following_goal_succeeds(self):
         first = self.status.count()
         self.reset()
-        self.assertIsNotNone(self.status.wait_for_text(StatusMsg.STATUS_INFO, 'back at its start', 10.0, first))
-        time.sleep(6.0)     # the base module's move to the init pose (4 s of robot time)
+        back = self.status.wait_for_text(StatusMsg.STATUS_INFO, 'back at its start', 10.0, first)
+        self.assertIsNotNone(back)
+        # the base module's move to the init pose (4 s of robot time) and a second at rest
+        self.assertTrue(wait_for_robot_time(self.torso, back.header.stamp.to_sec() + 5.0, TIMEOUT,
+                                            max(self.torso.count() - 1, 0)))
         start = self.torso.last().pose.position
         self.assertLess(math.hypot(start.x, start.y), 0.05, 'the reset did not bring the robot to its start')
         self.client.send_goal(goal_message(0.1, 0.0, 0.0, relative=True, sit=False))
         self.assertTrue(self.client.wait_for_result(rospy.Duration(TIMEOUT)))
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
-        time.sleep(1.0)
+        self.assertTrue(wait_robot_seconds(self.torso, 1.0))
         end = self.torso.last().pose.position
         print('after the reset: the torso moved %.1f mm forward, %.1f mm sideways'
               % (1e3 * (end.x - start.x), 1e3 * (end.y - start.y)))

@@ -32,10 +32,12 @@ from std_msgs.msg import String
 from op3_manager import config
 from op3_manager.msg import JointCtrlModule, StatusMsg, WalkToAction, WalkToActionGoal, WalkToActionResult
 from op3_manager.robot.kinematics import wrap_angle
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, stance, walk_under_way
+from op3_manager.ros.testing import (Collector, StatusWatcher, run_rostest_case, stance, wait_robot_seconds,
+                                     walk_under_way)
 from op3_manager.tools.walk_to import goal_message
 
 FEET_TOGETHER_M = 0.01      # the feet side by side: along-foot offset and spacing error under this
+SETTLE_S = 1.0              # s of robot time the robot stands after a goal ends before its stance is read
 EVALUATION = config.load_yaml('evaluation.yaml')
 JUDGE = EVALUATION['evaluation']                   # fall and ZMP bounds, as the manager's judge uses them
 TARGETS = EVALUATION['targets']['navigation']      # goal and odometry tolerances
@@ -89,7 +91,7 @@ class NavigationGoal(NavigationBase):
         cls.client.send_goal(goal_msg(gx, gy, gyaw))
         finished = cls.client.wait_for_result(rospy.Duration(cls.timeout))
         cls.result = cls.client.get_result()
-        time.sleep(1.0)
+        assert wait_robot_seconds(cls.soles, SETTLE_S), 'no ground truth of the soles after the goal'
         end, _ = stance(cls.soles.last())
         cls.expected = compose(start, (gx, gy, math.radians(gyaw)))
         cls.true_rel = relative(start, end)
@@ -169,7 +171,7 @@ class NavigationRefusalsAndCancel(NavigationBase):
         self.assertFalse(result.success)
         # the step under way, then at most one closing step
         self.assertLessEqual(result.steps, done_at_cancel + 2)
-        time.sleep(1.0)
+        self.assertTrue(wait_robot_seconds(self.soles, SETTLE_S))
         _, ((lx, ly, lyaw), (rx, ry, ryaw)) = stance(self.soles.last())
         c, s = math.cos(lyaw), math.sin(lyaw)
         along, across = c * (rx - lx) + s * (ry - ly), -s * (rx - lx) + c * (ry - ly)
@@ -184,7 +186,7 @@ class NavigationInterfaces(NavigationBase):
     """The goal topic and the command-line helper, on the same manager (the robot sits first)."""
 
     def _end_pose(self, start):
-        time.sleep(1.0)
+        self.assertTrue(wait_robot_seconds(self.soles, SETTLE_S))
         end, _ = stance(self.soles.last())
         return relative(start, end)
 
@@ -255,7 +257,7 @@ class NavigationInWorld(NavigationBase):
     def _end_after(self, first):
         done = self.status.wait_for_text(StatusMsg.STATUS_INFO, 'succeeded', self.timeout, first)
         self.assertIsNotNone(done, 'the goal did not succeed')
-        time.sleep(1.0)
+        self.assertTrue(wait_robot_seconds(self.soles, SETTLE_S))
         end, _ = stance(self.soles.last())
         return end
 
@@ -301,7 +303,7 @@ class NavigationSequence(NavigationBase):
             print('walk_to %d: exit %d, %s' % (k + 1, run.returncode, run.stdout.strip().splitlines()[-1:]))
             self.assertEqual(run.returncode, 0, run.stdout)
             self.assertIn('walk_to: reached', run.stdout)
-            time.sleep(1.0)
+            self.assertTrue(wait_robot_seconds(self.soles, SETTLE_S))
             end, _ = stance(self.soles.last())
             rel = relative(start, end)
             self.assertLess(math.hypot(rel[0] - 0.08, rel[1]), TARGETS['position_tolerance'], 'walk %d' % (k + 1))

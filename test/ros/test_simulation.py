@@ -8,7 +8,6 @@ on /op3/sim/pushes and drawn as an arrow on /op3/markers; a push with a start ti
 """
 import math
 import subprocess
-import time
 import unittest
 
 import rospy
@@ -17,11 +16,12 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
 from op3_manager.msg import Push, StatusMsg
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case
+from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, wait_for_robot_time, wait_robot_seconds
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 
 SERVICE = '/op3/sim/apply_body_wrench'
 TIMEOUT = 30.0
+INIT_POSE_HELD_S = 5.0   # s of robot time: the start-up's init pose (ini_pose_delay 0.5 s + move_time 4 s) and after
 
 
 def request(link='body_link', frame='world', force=(10.0, 0.0, 0.0), duration=0.1, start=0.0):
@@ -41,7 +41,8 @@ class Simulation(unittest.TestCase):
         rospy.wait_for_service(SERVICE, 60.0)
         cls.apply = rospy.ServiceProxy(SERVICE, ApplyBodyWrench)
         assert cls.torso.wait_count(10, 60.0), 'no ground truth of the torso'
-        time.sleep(3.0)   # the base module has moved to the init pose and holds it
+        # the base module has moved to the init pose (0.5 s after start, in 4 s) and holds it
+        assert wait_for_robot_time(cls.torso, INIT_POSE_HELD_S, 60.0), 'the init pose never held'
 
     def _still_cycling(self):
         start = self.present.count()
@@ -77,7 +78,7 @@ class Simulation(unittest.TestCase):
         self.assertEqual((push.body_name, push.header.frame_id), ('body_link', 'world'))
         self.assertAlmostEqual(push.impulse, 1.5, places=6)
         self.assertGreater(push.reference_point.z, 0.0)    # at the torso's centre of mass, not its origin
-        time.sleep(0.5)
+        self.assertTrue(wait_robot_seconds(self.torso, 0.5))
         moved = max(m.pose.position.x for m in self.torso.since(0)) - x0
         print('torso moved %.1f mm forward' % (1e3 * moved))
         self.assertGreater(moved, 0.003)
