@@ -49,7 +49,8 @@ def main():
     realtime = run(model, True, seconds)
     error = np.abs(np.asarray(realtime.all['deadline_error']))
     clock_settings = cfg.load_yaml('manager.yaml')['manager']['realtime_clock']
-    idle = loop_period_error(0.008, int(seconds / 0.008 / 4), **clock_settings)   # the manager's clock policy
+    # an idle loop (no work a cycle) with the manager's clock policy
+    idle = loop_period_error(0.008, int(seconds / 0.008 / 4), 0.0, **clock_settings)
     write_result('manager', {
         'overhead_three_trivial_modules': ms(overhead),
         'overhead_target_p50_ms': 0.3,
@@ -57,7 +58,7 @@ def main():
         'realtime_period_error': ms(error),
         'realtime_overruns': realtime.overruns,
         'realtime_skipped_cycles': realtime.skipped,
-        'loop_period_error_same_machine': ms(idle),
+        'idle_loop_period_error_same_machine': ms(idle),
         'period_error_target_p99_ms': 0.2,
         'meets_overhead_target': float(np.percentile(overhead, 50)) * 1e3 < 0.3,
         'meets_period_target': float(np.percentile(error, 99)) * 1e3 < 0.2,
