@@ -85,9 +85,11 @@ def start_up_seconds():
     return float(manager['ini_pose_delay']) + float(base['params']['move_time'])
 
 
-def wait_for_robot_time(stamped, seconds, timeout, start=0):
+def wait_for_robot_time(stamped, seconds, timeout):
     """Wait (wall-clock ``timeout``) until a Collector of stamped messages holds one stamped at
-    or after ``seconds`` of robot time (looking from message ``start`` on); True if it came."""
+    or after ``seconds`` of robot time; True if it came. The stamps grow, so only the messages
+    from the last one held on are looked at (not the thousands before it, every 10 ms)."""
+    start = max(stamped.count() - 1, 0)
     return stamped.wait_for(lambda m: m.header.stamp.to_sec() >= seconds, timeout, start) is not None
 
 
@@ -95,10 +97,9 @@ def wait_robot_seconds(stamped, seconds, timeout=60.0):
     """Wait until ``seconds`` of robot time have passed since the last message of ``stamped``
     (a Collector of stamped messages): a settling time that is the same however fast the machine
     runs a lockstep launch, as a wall-clock sleep is not. True if it came within ``timeout``."""
-    start = max(stamped.count() - 1, 0)
     last = stamped.last()
     since = 0.0 if last is None else last.header.stamp.to_sec()
-    return wait_for_robot_time(stamped, since + seconds, timeout, start)
+    return wait_for_robot_time(stamped, since + seconds, timeout)
 
 
 def walk_under_way(client, goal, steps, timeout=200.0):

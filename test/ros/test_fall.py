@@ -87,8 +87,7 @@ class Fall(unittest.TestCase):
         back = self.status.wait_for_text(StatusMsg.STATUS_INFO, 'back at its start', 10.0, first)
         self.assertIsNotNone(back)
         # the base module's move to the init pose (4 s of robot time) and a second at rest
-        self.assertTrue(wait_for_robot_time(self.torso, back.header.stamp.to_sec() + 5.0, TIMEOUT,
-                                            max(self.torso.count() - 1, 0)))
+        self.assertTrue(wait_for_robot_time(self.torso, back.header.stamp.to_sec() + 5.0, TIMEOUT))
         start = self.torso.last().pose.position
         self.assertLess(math.hypot(start.x, start.y), 0.05, 'the reset did not bring the robot to its start')
         self.client.send_goal(goal_message(0.1, 0.0, 0.0, relative=True, sit=False))

@@ -46,7 +46,7 @@ class Jitter(unittest.TestCase):
             time.sleep(window)
             stamps = np.array([m.header.stamp.to_sec() for m in cls.present.since(start)])
             floor_errors = floor.get(timeout=10.0 * window)
-        cls.floor_work = bounds.floor_work
+        cls.bounds = bounds
         cls.verdict = judge_periods(stamps, floor_errors, period, float(clock_settings['min_period']), window,
                                     bounds)
         print('real-time manager (%s expected): %s; failures: %s'
@@ -59,8 +59,8 @@ class Jitter(unittest.TestCase):
         if not v.failures and not v.tail_judgeable:
             self.skipTest('this machine makes a loop with %.1f ms of work a cycle late in %.2f %% of its periods (p99 '
                           '%.2f ms), more than a verdict on the tail can stand on; the manager: %.2f %% late, p99 '
-                          '%.2f ms' % (1e3 * self.floor_work, 100 * v.floor_late_fraction, 1e3 * v.floor_p99_error,
-                                       100 * v.late_fraction, 1e3 * v.p99_error))
+                          '%.2f ms' % (1e3 * self.bounds.floor_work, 100 * v.floor_late_fraction,
+                                       1e3 * v.floor_p99_error, 100 * v.late_fraction, 1e3 * v.p99_error))
         if self.expect == 'miss':
             self.assertNotEqual(v.failures, [], 'a manager that overruns passed the verdict: ' + v.describe())
 

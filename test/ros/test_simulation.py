@@ -16,12 +16,12 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
 from op3_manager.msg import Push, StatusMsg
-from op3_manager.ros.testing import Collector, StatusWatcher, run_rostest_case, wait_for_robot_time, wait_robot_seconds
+from op3_manager.ros.testing import (Collector, StatusWatcher, run_rostest_case, start_up_seconds, wait_for_robot_time,
+                                     wait_robot_seconds)
 from op3_manager.srv import ApplyBodyWrench, ApplyBodyWrenchRequest
 
 SERVICE = '/op3/sim/apply_body_wrench'
 TIMEOUT = 30.0
-INIT_POSE_HELD_S = 5.0   # s of robot time: the start-up's init pose (ini_pose_delay 0.5 s + move_time 4 s) and after
 
 
 def request(link='body_link', frame='world', force=(10.0, 0.0, 0.0), duration=0.1, start=0.0):
@@ -41,8 +41,8 @@ class Simulation(unittest.TestCase):
         rospy.wait_for_service(SERVICE, 60.0)
         cls.apply = rospy.ServiceProxy(SERVICE, ApplyBodyWrench)
         assert cls.torso.wait_count(10, 60.0), 'no ground truth of the torso'
-        # the base module has moved to the init pose (0.5 s after start, in 4 s) and holds it
-        assert wait_for_robot_time(cls.torso, INIT_POSE_HELD_S, 60.0), 'the init pose never held'
+        # the base module has moved to the init pose and holds it (half a second after, as test_push)
+        assert wait_for_robot_time(cls.torso, start_up_seconds() + 0.5, 60.0), 'the init pose never held'
 
     def _still_cycling(self):
         start = self.present.count()
