@@ -7,7 +7,9 @@ floor ratio of each: a cycle's wall time over PyBullet's own eight steps (stepSi
 same run. Targets: at least 10x real time headless; the hardware process's floor ratio at most 1.5
 (the node's, with its publishing, is on /diagnostics and in the manager_interface test); the
 hardware process's own Python a cycle (its time less PyBullet's steps: the firmware, the bus, the
-ground truth's sample, the reply) under 0.2 ms."""
+ground truth's sample, the reply) under 0.2 ms. The substeps go through PyBullet's C API
+(hardware/pybullet_c_api.py, the configured default); the hardware process is run through the
+pybullet module's calls too, in the same run, for the ratio of the two."""
 import os
 import time
 
@@ -24,21 +26,27 @@ TARGET_FLOOR_RATIO = 1.5
 TARGET_PROCESS_PYTHON_MS = 0.2
 
 
+def hardware_config(compiled=True):
+    cfg = load_hardware_config()
+    cfg['world']['compiled_substeps'] = compiled
+    return cfg
+
+
 def real_time_factor(model, use_bus):
-    """(real-time factor, wall s per cycle, the world's substep s per cycle (PyBullet's step with
-    the disturbances and the contact sums), PyBullet's stepSimulation s per cycle)."""
-    hw = build_hardware(model, load_hardware_config())
+    """(real-time factor, wall s per cycle, the cycle's substeps s (the firmware, the torques,
+    PyBullet's steps, the contact sums), PyBullet's stepSimulation s per cycle)."""
+    hw = build_hardware(model, hardware_config())
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: 2048 for n in model.joint_names}
     for name, table in hw.servos.tables.items():
         goals[name] = table.get('goal_position')
-    step, stepped = hw.world.substep, [0.0]
+    run_firmware, stepped = hw.world.run_firmware, [0.0]
 
-    def timed_step():
+    def timed_substeps(bank, steps):
         start = time.perf_counter()
-        step()
+        run_firmware(bank, steps)
         stepped[0] += time.perf_counter() - start
-    hw.world.substep = timed_step
+    hw.world.run_firmware = timed_substeps
     physics = 0.0
     t0 = time.perf_counter()
     for _ in range(cycles):
@@ -54,10 +62,11 @@ def real_time_factor(model, use_bus):
     return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles, physics / cycles
 
 
-def process_ceiling(model):
+def process_ceiling(model, compiled=True):
     """The hardware process driven by a manager that only reads, writes the goals back and asks
-    for the next cycle: (real-time factor, wall s per cycle, the process's own s per cycle)."""
-    hw = build_hardware_process(model, load_hardware_config())
+    for the next cycle: (real-time factor, wall s per cycle, the process's own s per cycle,
+    PyBullet's stepSimulation s per cycle)."""
+    hw = build_hardware_process(model, hardware_config(compiled))
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: v['present_position'] for n, v in hw.bus.bulk_read().values.items()}
     own, physics = [], []
@@ -83,15 +92,20 @@ def main():
     ceiling, per_cycle_process, own_process, physics_process = process_ceiling(model)
     floor_ratio = per_cycle_process / physics_process
     process_python_ms = (own_process - physics_process) * 1e3
+    module_ceiling, module_per_cycle, module_own, module_physics = process_ceiling(model, compiled=False)
+    module_python_ms = (module_own - module_physics) * 1e3
+    probe = build_hardware(model, hardware_config())
+    compiled = probe.world.compiled
+    probe.close()
     write_result('simulation', {
         'simulated_seconds': SIM_SECONDS,
         'physics_hz': 1.0 / load_hardware_config()['world']['physics_dt'],
         'with_bus': {'real_time_factor': with_bus, 'wall_ms_per_8ms_cycle': per_cycle_bus * 1e3,
-                     'world_substeps_ms_per_cycle': substep_bus * 1e3,
+                     'substeps_ms_per_cycle': substep_bus * 1e3,
                      'pybullet_step_ms_per_cycle': physics_bus * 1e3,
                      'floor_ratio': per_cycle_bus / physics_bus},
         'without_bus': {'real_time_factor': without_bus, 'wall_ms_per_8ms_cycle': per_cycle_raw * 1e3,
-                        'world_substeps_ms_per_cycle': substep_raw * 1e3,
+                        'substeps_ms_per_cycle': substep_raw * 1e3,
                         'pybullet_step_ms_per_cycle': physics_raw * 1e3,
                         'floor_ratio': per_cycle_raw / physics_raw},
         'hardware_process_with_a_do_nothing_manager': {
@@ -100,6 +114,12 @@ def main():
             'pybullet_step_ms_per_cycle': physics_process * 1e3,
             'process_python_ms_per_cycle': process_python_ms,
             'floor_ratio': floor_ratio},
+        'substeps_through_the_c_api': compiled,
+        'hardware_process_through_the_pybullet_module': {
+            'real_time_factor': module_ceiling, 'wall_ms_per_8ms_cycle': module_per_cycle * 1e3,
+            'process_own_ms_per_cycle': module_own * 1e3, 'pybullet_step_ms_per_cycle': module_physics * 1e3,
+            'process_python_ms_per_cycle': module_python_ms, 'floor_ratio': module_per_cycle / module_physics},
+        'process_python_c_api_over_module': process_python_ms / module_python_ms,
         'target_real_time_factor': TARGET_RTF,
         'target_floor_ratio': TARGET_FLOOR_RATIO,
         'target_process_python_ms': TARGET_PROCESS_PYTHON_MS,

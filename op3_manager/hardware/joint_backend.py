@@ -26,6 +26,14 @@ class JointBackend:
         """Advance the physics by ``dt``."""
         raise NotImplementedError
 
+    def run_firmware(self, bank, steps):
+        """``steps`` substeps of a ServoBank (servo.py) driving these joints: each firmware
+        period's torques from the joints' state, then one physics step."""
+        for _ in range(steps):
+            q, v = self.joint_states()
+            self.apply_torques(bank.firmware_step(q, v))
+            self.substep()
+
     def end_cycle(self, cycle_dt):
         """Hook at the end of each control cycle (sensors, ground truth); default nothing."""
 

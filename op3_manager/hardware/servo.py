@@ -168,12 +168,31 @@ class ServoBank:
         """One firmware period: joint positions (rad) and speeds (rad/s) -> joint torques (N.m;
         the same array each period, overwritten by the next). Updates ``peaks``."""
         # numpy's tanh, not the C library's: the two differ in the last bit (firmware_kernel.py)
-        smoothed = np.tanh(velocity / self._coulomb_speed)
-        at_limit = kernel.firmware_period(self.params, self.state, self.constants, position, velocity, smoothed,
-                                          self.peaks, self._joint_torque)
+        at_limit = kernel.firmware_period(self.params, self.state, self.constants, position, velocity,
+                                          self.smoothed_speed(velocity), self.peaks, self._joint_torque)
+        self.after_period(at_limit)
+        return self._joint_torque
+
+    def smoothed_speed(self, velocity):
+        """tanh(speed / the Coulomb smoothing speed), numpy's (the kernel's ``tanh_velocity``)."""
+        return np.tanh(velocity / self._coulomb_speed)
+
+    def kernel_arrays(self):
+        """The arrays of a firmware period: those ``firmware_kernel.firmware_period`` reads and
+        writes, in its order after the joints' state (params, state, constants, peaks, joint
+        torque), and the Coulomb smoothing speed per servo (rad/s)."""
+        return self.params, self.state, self.constants, self.peaks, self._joint_torque, self._coulomb_speed
+
+    @property
+    def overload_timing(self):
+        """Some servo's overload timer runs: every period's ``after_period`` counts."""
+        return self._timing_overload
+
+    def after_period(self, at_limit):
+        """After a firmware period that left ``at_limit`` servos at the overload margin: the
+        overload timers (an error raised acts from the next period)."""
         if at_limit or self._timing_overload:
             self._overload_watch()
-        return self._joint_torque
 
     def _overload_watch(self):
         """The overload timers of the servos at their limit (the others at zero); a timer past

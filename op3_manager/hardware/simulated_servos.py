@@ -125,10 +125,7 @@ class SimulatedServos:
         """Firmware + physics for ``duration`` seconds (a whole number of substeps)."""
         steps = int(round(duration / self.backend.dt))
         backend, bank = self.backend, self.bank
-        for _ in range(steps):
-            q, v = backend.joint_states()
-            backend.apply_torques(bank.firmware_step(q, v))
-            backend.substep()
+        backend.run_firmware(bank, steps)
         self.time += steps * backend.dt
         q, v = backend.joint_states()
         bank.sample_present(q, v)

@@ -19,6 +19,8 @@ from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Dis
 from op3_manager.hardware.ground_truth import TruthModel, TruthSample, contact_zmp, cycle_zmp, frame_matrix
 from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
+from op3_manager.hardware import pybullet_c_api
+from op3_manager.hardware.pybullet_c_api import AT_LIMIT, DT, FOOT_FORCES, FZ, FZ_Y, STEP_SECONDS, TIME
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
 
@@ -108,6 +110,21 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         # whole cycle (the floor a cycle of this simulator cannot go under)
         self._physics_seconds = 0.0
         self.cycle_physics_seconds = None
+        self._compiled = self._compiled_substeps() if world_cfg.get('compiled_substeps', True) else None
+
+    def _compiled_substeps(self):
+        """The substeps through PyBullet's C API (pybullet_c_api.py), or None where its client
+        handle cannot be had (then the pybullet module's calls)."""
+        handle = pybullet_c_api.client_handle(self.client, self.body)
+        if handle is None:
+            return None
+        return pybullet_c_api.CompiledSubsteps(self.client, handle, self.body, self.plane, self.joint_ids,
+                                               self.foot_links)
+
+    @property
+    def compiled(self):
+        """True when the substeps go through PyBullet's C API (pybullet_c_api.py)."""
+        return self._compiled is not None
 
     def _add_armature(self, armature):
         c = self.client
@@ -175,6 +192,41 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
     def apply_torques(self, torques):
         pybullet.setJointMotorControlArray(self.body, self.joint_ids, pybullet.TORQUE_CONTROL,
                                            forces=torques.tolist(), physicsClientId=self.client)
+
+    def run_firmware(self, bank, steps):
+        """The servos' substeps (JointBackend.run_firmware); through the C API when it is there:
+        the same commands in the same order, so the same physics to the bit. A push or a running
+        overload timer takes one substep a call, as the module's path does."""
+        compiled = self._compiled
+        if compiled is None:
+            return super().run_firmware(bank, steps)
+        at, positions, velocities = self._joint_states_at
+        if at == self.time:
+            compiled.q[:], compiled.v[:] = positions, velocities
+        else:
+            compiled.joint_states()
+        arrays = bank.kernel_arrays()
+        sums, sides = compiled.sums, tuple(self.foot_links)
+        sums[DT], sums[STEP_SECONDS] = self.dt, 0.0
+        sums[FZ:FZ_Y + 1] = self._pressure
+        sums[FOOT_FORCES:FOOT_FORCES + len(sides)] = [self._foot_pressure[side] for side in sides]
+        done = 0
+        while done < steps:
+            single = self.disturbances.pending or bank.overload_timing
+            if self.disturbances.pending:
+                for wrench in self.disturbances.active(self.time):
+                    self._apply(wrench)
+            sums[TIME] = self.time
+            ran = compiled.run(arrays, 1 if single else steps - done)
+            self.time = float(sums[TIME])
+            done += ran
+            bank.after_period(int(sums[AT_LIMIT]))
+        self._substeps += steps
+        self._physics_seconds += float(sums[STEP_SECONDS])
+        self._pressure = sums[FZ:FZ_Y + 1].tolist()
+        self._foot_pressure = dict(zip(sides, sums[FOOT_FORCES:FOOT_FORCES + len(sides)].tolist()))
+        self._contacts_at = (self.time, None)   # None: the compiled substeps hold them
+        self._joint_states_at = (self.time, compiled.q.copy(), compiled.v.copy())
 
     def substep(self):
         if self.disturbances.pending:
@@ -296,9 +348,11 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
     def _contact_rows(self):
         """The last substep's robot-ground contacts as TruthSample.contacts."""
         at, found = self._contacts_at
+        names = self._link_names
+        if at == self.time and found is None:
+            return tuple((names.get(link, str(link)), row) for link, row in self._compiled.last_contacts())
         if at != self.time:
             found = pybullet.getContactPoints(self.body, self.plane, physicsClientId=self.client)
-        names = self._link_names
         return tuple((names.get(cp[3], str(cp[3])), (cp[9],) + cp[7] + (cp[10],) + cp[11] + (cp[12],) + cp[13] + cp[6])
                      for cp in found)
 

@@ -308,6 +308,81 @@ def test_lockstep_is_bit_identical(model):
     assert digests[0] == digests[1]
 
 
+def test_compiled_substeps_are_the_pybullet_modules_to_the_bit(model):
+    """The substeps through PyBullet's C API (pybullet_c_api.py) against the same substeps
+    through the pybullet module, cycle by cycle: the physical state, the ground truth's sample,
+    the IMU and the bus's reads to the bit, through goal changes, a push (one substep a call)
+    and servos driven to their overload error (the kernel stops at the overload margin)."""
+    override = {'servo': {'overload_time': 0.05}}
+    worlds = []
+    for compiled in (False, True):
+        cfg = load_hardware_config(override)
+        cfg['world']['compiled_substeps'] = compiled
+        worlds.append(build_hardware(model, cfg))
+    module, compiled = worlds
+    try:
+        assert not module.world.compiled and compiled.world.compiled
+        for k in range(250):
+            seen = []
+            for hw in worlds:
+                goals = {'l_sho_pitch': 2048 + 4 * k, 'r_knee': 2048 - 700 - k}
+                if k >= 150:
+                    goals.update(l_el=4000, r_hip_pitch=600)   # far beyond what the joints can reach at once
+                hw.bus.sync_write('goal_position', goals)
+                if k == 40:
+                    hw.world.push((10.0, 14.0, 0.0), 0.1)
+                hw.bus.cycle(CYCLE)
+                sample = hw.world.truth_sample()
+                seen.append((hw.world.state_digest(), sample, hw.world.imu(), hw.bus.bulk_read().rows))
+            (digest0, sample0, imu0, rows0), (digest1, sample1, imu1, rows1) = seen
+            assert digest0 == digest1 and rows0 == rows1, 'cycle %d' % k
+            for name in ('time', 'base', 'base_twist', 'link_coms', 'soles', 'contacts', 'cycle_pressure',
+                         'cycle_foot_force'):
+                assert getattr(sample0, name) == getattr(sample1, name), 'cycle %d: %s' % (k, name)
+            for key in ('orientation', 'gyro', 'acc'):
+                assert np.array_equal(imu0[key], imu1[key]), 'cycle %d: %s' % (k, key)
+            assert module.world.cycle_physics_seconds > 0 and compiled.world.cycle_physics_seconds > 0
+        tripped = [hw.servos.bank.value('hardware_error_status').copy() for hw in worlds]
+        assert np.array_equal(tripped[0], tripped[1]) and np.count_nonzero(tripped[1]), tripped
+        assert sample1.contacts and len({name for name, _ in sample1.contacts}) >= 2
+    finally:
+        for hw in worlds:
+            hw.close()
+
+
+def test_the_compiled_tanh_is_numpys():
+    """The kernel's tanh of the speed over the smoothing speed is numpy's own loop: the bits of
+    servo.py's np.tanh, over speeds from 1e-9 to 50 rad/s of either sign."""
+    from op3_manager.hardware import pybullet_c_api as c_api
+    rng = np.random.default_rng(3)
+    speed = np.full(20, 0.02)
+    ratio, smoothed = np.zeros(20), np.zeros(20)
+    _, call, _ = keep = c_api._tanh_loop(ratio, smoothed)
+    for _ in range(2000):
+        v = rng.choice([-1.0, 1.0], 20) * 10.0 ** rng.uniform(-9, np.log10(50.0), 20)
+        assert c_api.smooth_speeds(call, v, speed, ratio) == c_api.OK
+        assert np.array_equal(smoothed, np.tanh(v / speed))
+    del keep
+
+
+def test_the_c_api_handle_is_had_only_where_it_answers():
+    """client_handle: the live client's handle (the same bodies as the module's), None for a
+    client that is not connected; a file that is not ELF has no symbols."""
+    import pybullet
+    from op3_manager.hardware import pybullet_c_api as c_api
+    from op3_manager import config as cfg
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        plane = pybullet.createMultiBody(0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client),
+                                         physicsClientId=client)
+        assert c_api.client_handle(client, plane)
+        assert c_api.client_handle(c_api.MAX_PHYSICS_CLIENTS - 1, plane) is None
+    finally:
+        pybullet.disconnect(client)
+    assert c_api.client_handle(client, plane) is None
+    assert c_api._elf_symbols(cfg.package_path('config/hardware.yaml'), ('sPhysicsClients1',)) == {}
+
+
 def test_support_polygon_geometry():
     pose = np.eye(4)
     square = support_polygon([pose], (0.2, 0.1))
