@@ -20,7 +20,7 @@ from op3_manager.hardware.ground_truth import TruthModel, TruthSample, contact_z
 from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.hardware import pybullet_c_api
-from op3_manager.hardware.pybullet_c_api import AT_LIMIT, DT, FOOT_FORCES, FZ, FZ_Y, STEP_SECONDS, TIME
+from op3_manager.hardware.pybullet_c_api import AT_LIMIT, DT, FOOT_FORCES, FZ, STEP_SECONDS, TIME
 from op3_manager.robot.kinematics import Kinematics, inverse_transform, quaternion_from_matrix
 
 
@@ -111,6 +111,8 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._physics_seconds = 0.0
         self.cycle_physics_seconds = None
         self._compiled = self._compiled_substeps() if world_cfg.get('compiled_substeps', True) else None
+        self._link_array = np.array(self._link_ids)
+        self._sides = tuple(self.foot_links)   # the feet in the order of the compiled foot sums
 
     def _compiled_substeps(self):
         """The substeps through PyBullet's C API (pybullet_c_api.py), or None where its client
@@ -171,7 +173,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._joint_states_at = (None, None, None)
         self.disturbances.clear()
         self._last_imu_velocity = np.zeros(3)
-        self._imu_state = (None, None)
+        self._imu_state = (None, None, None)   # (time, the IMU link's state then, its rotation matrix)
         self.specific_force = np.array([0.0, 0.0, float(self.cfg['gravity'])])
         for listener in self.reset_listeners:
             listener(q)
@@ -202,14 +204,16 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
             return super().run_firmware(bank, steps)
         at, positions, velocities = self._joint_states_at
         if at == self.time:
-            compiled.q[:], compiled.v[:] = positions, velocities
+            compiled.q[:] = positions
+            compiled.v[:] = velocities
         else:
             compiled.joint_states()
-        arrays = bank.kernel_arrays()
-        sums, sides = compiled.sums, tuple(self.foot_links)
+        sums = compiled.sums
         sums[DT], sums[STEP_SECONDS] = self.dt, 0.0
-        sums[FZ:FZ_Y + 1] = self._pressure
-        sums[FOOT_FORCES:FOOT_FORCES + len(sides)] = [self._foot_pressure[side] for side in sides]
+        sums[FZ], sums[FZ + 1], sums[FZ + 2] = self._pressure
+        for place, side in enumerate(self._sides):
+            sums[FOOT_FORCES + place] = self._foot_pressure[side]
+        arrays = bank.kernel_arrays()
         done = 0
         while done < steps:
             single = self.disturbances.pending or bank.overload_timing
@@ -217,14 +221,14 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
                 for wrench in self.disturbances.active(self.time):
                     self._apply(wrench)
             sums[TIME] = self.time
-            ran = compiled.run(arrays, 1 if single else steps - done)
+            done += compiled.run(arrays, 1 if single else steps - done)
             self.time = float(sums[TIME])
-            done += ran
             bank.after_period(int(sums[AT_LIMIT]))
         self._substeps += steps
-        self._physics_seconds += float(sums[STEP_SECONDS])
-        self._pressure = sums[FZ:FZ_Y + 1].tolist()
-        self._foot_pressure = dict(zip(sides, sums[FOOT_FORCES:FOOT_FORCES + len(sides)].tolist()))
+        values = sums.tolist()
+        self._physics_seconds += values[STEP_SECONDS]
+        self._pressure = values[FZ:FZ + 3]
+        self._foot_pressure = dict(zip(self._sides, values[FOOT_FORCES:]))
         self._contacts_at = (self.time, None)   # None: the compiled substeps hold them
         self._joint_states_at = (self.time, compiled.q.copy(), compiled.v.copy())
 
@@ -282,12 +286,12 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._foot_pressure = {side: 0.0 for side in self._foot_pressure}
         self._substeps = 0
         state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
-        self._imu_state = (self.time, state)  # what imu() reads until the next substep
         velocity = np.asarray(state[6])
         accel = (velocity - self._last_imu_velocity) / cycle_dt
         self._last_imu_velocity = velocity
         rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         self.specific_force = rot.T @ (accel + self._up_gravity)
+        self._imu_state = (self.time, state, rot)  # what imu() reads until the next substep
 
     def state_digest(self):
         c = self.client
@@ -300,10 +304,10 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
     def imu(self):
         """OpenCR-like IMU: orientation (x, y, z, w) of imu_link in world, gyro (rad/s) and
         specific force (m/s^2) in imu_link axes, with the configured noise and bias."""
-        at, state = self._imu_state
+        at, state, rot = self._imu_state
         if at != self.time:
             state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
-        rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+            rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         gyro = rot.T @ np.asarray(state[7]) + self.gyro_bias
         acc = self.specific_force.copy()
         if self.gyro_noise > 0.0:
@@ -392,11 +396,25 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         """This cycle's TruthSample (ground_truth.py): one query of the base, one of every link,
         the last substep's contacts."""
         client = self.client
-        pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
-        states = pybullet.getLinkStates(self.body, self._link_ids, computeForwardKinematics=1, physicsClientId=client)
-        soles = {side: _frame(states[index][4], states[index][5]) for side, index in self.sole_links.items()}
-        return TruthSample(self.time, _frame(pos, orn), pybullet.getBaseVelocity(self.body, physicsClientId=client),
-                           (pos,) + tuple(s[0] for s in states), soles, self._contact_rows(),
+        if self._compiled is not None:
+            # one state request: the links' and, from the same state, the base's (pybullet's
+            # getBasePositionAndOrientation and getBaseVelocity read q[0:7] and qdot[0:6] of one)
+            rows = self._compiled.link_states(self._link_array, forward_kinematics=True)
+            base_q, base_u = self._compiled.positions[:7].tolist(), self._compiled.speeds[:6].tolist()
+            pos, orn, twist = tuple(base_q[:3]), tuple(base_q[3:]), (tuple(base_u[:3]), tuple(base_u[3:]))
+            coms = tuple(map(tuple, rows[:, pybullet_c_api.LINK_COM_POSITION].tolist()))
+            soles = {}
+            for side, index in self.sole_links.items():
+                soles[side] = _frame(tuple(rows[index, pybullet_c_api.LINK_FRAME_POSITION].tolist()),
+                                     tuple(rows[index, pybullet_c_api.LINK_FRAME_ORIENTATION].tolist()))
+        else:
+            pos, orn = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=client)
+            states = pybullet.getLinkStates(self.body, self._link_ids, computeForwardKinematics=1,
+                                            physicsClientId=client)
+            coms = tuple(s[0] for s in states)
+            soles = {side: _frame(states[index][4], states[index][5]) for side, index in self.sole_links.items()}
+            twist = pybullet.getBaseVelocity(self.body, physicsClientId=client)
+        return TruthSample(self.time, _frame(pos, orn), twist, (pos,) + coms, soles, self._contact_rows(),
                            self._cycle_pressure, dict(self._cycle_foot_force))
 
     def ground_truth(self):
