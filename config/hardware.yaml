@@ -52,7 +52,7 @@ hardware:
     solver_iterations: 50
     compiled_substeps: true     # the firmware, torques, step and contact sums of a substep through PyBullet's C API
                                 # (hardware/pybullet_c_api.py: the same physics to the bit, 3x less per substep);
-                                # false, or a PyBullet build without its symbol table: through the pybullet module
+                                # false, the GUI, or a PyBullet build without its symbol table: through the pybullet module
     spawn_clearance: 0.0        # m between the soles and the ground at spawn (0: resting)
     fall_height: 0.12           # m: a torso below this counts as fallen
     disturbances:               # pushes (/op3/sim/apply_body_wrench): what a request may ask

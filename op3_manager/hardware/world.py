@@ -110,7 +110,9 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         # whole cycle (the floor a cycle of this simulator cannot go under)
         self._physics_seconds = 0.0
         self.cycle_physics_seconds = None
-        self._compiled = self._compiled_substeps() if world_cfg.get('compiled_substeps', True) else None
+        # the C API's path is made for the direct client (its state copy in the client's memory)
+        use_compiled = world_cfg.get('compiled_substeps', True) and not use_gui
+        self._compiled = self._compiled_substeps() if use_compiled else None
         self._link_array = np.array(self._link_ids)
         self._sides = tuple(self.foot_links)   # the feet in the order of the compiled foot sums
 
