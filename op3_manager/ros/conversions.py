@@ -1,13 +1,15 @@
 """Messages from manager state: JointState, Imu, StatusMsg, DiagnosticArray."""
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import Imu
 
 from op3_manager.msg import StatusMsg
+from op3_manager.ros.packed_joint_state import PackedJointState
 
 
 def joint_state(stamp, names, positions, velocities=None, efforts=None, frame_id=''):
-    msg = JointState()
+    """A JointState for the per-cycle topics (PackedJointState: genpy's bytes, its names packed once)."""
+    msg = PackedJointState()
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.name = names
