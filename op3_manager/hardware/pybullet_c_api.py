@@ -1,5 +1,6 @@
 """The physics step's own calls through PyBullet's C API, compiled: the servos' firmware, their
-torques, the step and the ground's push of one 1 kHz substep in one call from Python.
+torques, the step and the ground's push of a cycle's 1 kHz substeps in one call from Python; and
+the links' states the ground truth reads.
 
 Why: through the ``pybullet`` module, a substep's joint-state query, torque command and contact
 query cost 11, 4 and 11 us here, most of it Python objects made and read (a tuple of nine
@@ -34,8 +35,8 @@ from op3_manager.hardware.firmware_kernel import firmware_period
 MAX_PHYSICS_CLIENTS = 1024            # pybullet.c's client table
 CONTACT_CAPACITY = 256                 # contact points a substep may report (four per touching link)
 
-# EnumSharedMemoryServerStatus (SharedMemoryPublic.h); the first two are checked on the live
-# client before the compiled path is used
+# EnumSharedMemoryServerStatus (SharedMemoryPublic.h): every command's status is checked against
+# them, a mismatch raises (the state request's is checked once when the world is built)
 ACTUAL_STATE_UPDATE_COMPLETED = 21
 CONTACT_POINT_INFORMATION_COMPLETED = 39
 DESIRED_STATE_RECEIVED_COMPLETED = 25
