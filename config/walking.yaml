@@ -81,6 +81,13 @@ walking:
     dead_zone: [0.02, 0.005] # m (forward, sideways): undisturbed walks reach 1.5-2.2 cm forward
     time_constant: 0.3       # s
     max_offset: [0.005, 0.005]  # m (forward, sideways)
+  torso_levelling:           # modules/torso_levelling.py: the torso's target turned back against the support
+    enabled: true            # sole's tilt (IMU and leg chain): the worst tilt of a 1.0 N s sideways push while
+                             # walking 7.11 -> 6.66 deg; undisturbed walks never reach its dead zone
+                             # (docs/design-notes.md, "Levelling against the support sole's measured tilt")
+    gain: 0.5                # of the tilt beyond the dead zone
+    dead_zone_deg: 1.0
+    cap_deg: 1.0
   slip_observer:             # modules/slip_observer.py: odometry follows a support sole sliding on the floor
     enabled: true            # (the IMU's acceleration against the leg chain, while walking)
     acc_noise: 0.05          # m/s^2 a cycle: the accelerometer and gravity leaking through its tilt

@@ -29,7 +29,7 @@ run_suite() {  # name, command...: one line, the output when it failed
 
 # the unit tests in two processes (the machine has two cores): the push trials on the physics
 # (two files, over half of the unit tests' time) beside all the others
-trial_files=(test/unit/test_dcm_stabilizer.py test/unit/test_step_adaptation.py)
+trial_files=(test/unit/test_dcm_stabilizer.py test/unit/test_step_adaptation.py test/unit/test_torso_levelling.py)
 unit_tests() {
   # shellcheck disable=SC2086
   python -m pytest -q -p no:cacheprovider "${trial_files[@]}" --junitxml="$results/pytest-trials.xml" \

@@ -47,10 +47,11 @@ from op3_manager.modules.slip_observer import SlipObserver
 from op3_manager.modules.step_adaptation import MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, measured_com
 from op3_manager.modules.swing import swing_pose
+from op3_manager.modules.torso_levelling import TorsoLevelling
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
                                                velocity_steps)
 from op3_manager.modules.walking_params import WalkingParams
-from op3_manager.robot.geometry import pose_matrix
+from op3_manager.robot.geometry import pose_matrix, yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, wrap_angle, yaw_of
 
 
@@ -143,6 +144,7 @@ class WalkingModule(MotionModule):
         self.mpc.warm_up(warm_up_walks(p, self.limits.foot_spacing, self.control_cycle, self.horizon, self.mpc.decay))
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
+        self.torso_levelling = TorsoLevelling(p.torso_levelling) if p.torso_levelling.enabled else None
         self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
 
     @property
@@ -517,6 +519,8 @@ class WalkingModule(MotionModule):
         torso_yaw = blend_angle(yaw_of(self.walk.feet[root.side]), yaw_of(other_pose), 0.5)
         legs = self.ik.step(q, self.control_cycle, TaskTargets(root.side, self.walk.feet[root.side], com_ref, com_vel,
                                                                other_pose, other_vel, torso_yaw=torso_yaw,
+                                                               torso_rotation=self._levelled_torso(q, root.side,
+                                                                                                   torso_yaw),
                                                                support_weight=weight, com_acceleration=com_acc,
                                                                zmp=zmp))
         for name, value in zip(self.robot.leg_joints, legs):
@@ -529,6 +533,16 @@ class WalkingModule(MotionModule):
         if len(self.log) > 20000:
             del self.log[:10000]
         self._finish_if_done()
+
+    def _levelled_torso(self, q, support, torso_yaw):
+        """The torso's world target turned back against the ``support`` sole's tilt (torso_levelling.py:
+        the sole's normal from the IMU and the measured chain q), or None (upright: the controller's own)."""
+        imu = _imu_quaternion(self._sensors)
+        if self.torso_levelling is None or imu is None:
+            return None
+        world_from_body = matrix_from_quaternion(imu) @ self._imu_in_body(q).T
+        normal = world_from_body @ self.kin.frames(q)[self.kin.sole_index[support], :3, 2]
+        return self.torso_levelling.correction(normal) @ yaw_matrix(torso_yaw)
 
     def _damp(self, q, sensors):
         """Gyro damping on the leg goals (gyro_damping.py): the IMU's rates in body_link axes."""

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import strict_values, typed_values
 from op3_manager.modules.dcm_stabilizer import DcmStabilizerParams
+from op3_manager.modules.torso_levelling import TorsoLevellingParams
 from op3_manager.modules.slip_observer import SlipObserverParams
 from op3_manager.modules.step_adaptation import StepAdaptationParams
 
@@ -50,6 +51,7 @@ class WalkingParams:
     step_adaptation: StepAdaptationParams
     slip_observer: SlipObserverParams
     dcm_stabilizer: DcmStabilizerParams
+    torso_levelling: TorsoLevellingParams
     gyro_damping: GyroDampingParams
     t_ss: float                     # s, single support
     t_ds: float                     # s, double support
@@ -81,6 +83,8 @@ class WalkingParams:
                                                                where + '.slip_observer'))
         v['dcm_stabilizer'] = DcmStabilizerParams(**typed_values(DcmStabilizerParams, v['dcm_stabilizer'],
                                                                  where + '.dcm_stabilizer'))
+        v['torso_levelling'] = TorsoLevellingParams(**typed_values(TorsoLevellingParams, v['torso_levelling'],
+                                                                   where + '.torso_levelling'))
         v['arm_swing'] = ArmSwing(**typed_values(ArmSwing, v['arm_swing'], where + '.arm_swing'))
         for name in ('lip_height', 'gravity', 'beta', 'measured_gain', 'measured_velocity_filter', 'bias_time_constant',
                      't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',
