@@ -395,8 +395,8 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         return self.truth_model.non_sole(self._ground_contacts()[0] if contacts is None else [c[0] for c in contacts])
 
     def truth_sample(self):
-        """This cycle's TruthSample (ground_truth.py): one query of the base, one of every link,
-        the last substep's contacts."""
+        """This cycle's TruthSample (ground_truth.py): one query of the base, one of every link
+        (through the C API: one state request for both), the last substep's contacts."""
         client = self.client
         if self._compiled is not None:
             # one state request: the links' and, from the same state, the base's (pybullet's

@@ -540,8 +540,7 @@ class WalkingModule(MotionModule):
         imu = _imu_quaternion(self._sensors)
         if self.torso_levelling is None or imu is None:
             return None
-        world_from_body = matrix_from_quaternion(imu) @ self._imu_in_body(q).T
-        normal = world_from_body @ self.kin.frames(q)[self.kin.sole_index[support], :3, 2]
+        normal = self._world_from_body(q, imu) @ self.kin.frames(q)[self.kin.sole_index[support], :3, 2]
         return self.torso_levelling.correction(normal) @ yaw_matrix(torso_yaw)
 
     def _damp(self, q, sensors):
@@ -549,6 +548,10 @@ class WalkingModule(MotionModule):
         omega = self._imu_in_body(q) @ np.array([sensors['gyro_x'], sensors['gyro_y'], sensors['gyro_z']])
         for name, offset in self.gyro_damping.offsets(q, omega).items():
             self.result[name].goal_position += offset
+
+    def _world_from_body(self, q, imu):
+        """body_link's orientation in the world (3x3) from the IMU's (x, y, z, w) orientation."""
+        return matrix_from_quaternion(imu) @ self._imu_in_body(q).T
 
     def _imu_in_body(self, q):
         """The IMU's axes in body_link's (3x3): the IMU is fixed to the torso, so any q gives it."""
@@ -698,8 +701,7 @@ class WalkingModule(MotionModule):
         ``planned_height`` (m) by ``early_touchdown_below_plan`` (a swing that lags its plan is
         above it on the way down)."""
         frames = self.kin.frames(q)
-        world_from_body = matrix_from_quaternion(_imu_quaternion(self._sensors)) @ self._imu_in_body(q).T
-        up = world_from_body[2, :]                 # the vertical in torso axes
+        up = self._world_from_body(q, _imu_quaternion(self._sensors))[2, :]   # the vertical in torso axes
         swing = 'right' if phase.support.side == 'left' else 'left'
         rise = up @ (frames[self.kin.sole_index[swing], :3, 3] - frames[self.kin.sole_index[phase.support.side], :3, 3])
         params = self.p.step_adaptation
