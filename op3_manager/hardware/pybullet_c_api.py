@@ -152,19 +152,16 @@ FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3Su
              ('pybullet', 'b3InitRequestContactPointInformation'), ('pybullet', 'b3SetContactFilterBodyA'),
              ('pybullet', 'b3SetContactFilterBodyB'), ('pybullet', 'b3GetContactPointInformation'),
              ('libc', 'memcpy'), ('libc', 'clock_gettime'),
-             ('pybullet', 'b3RequestActualStateCommandComputeForwardKinematics'),
-             ('pybullet', 'b3RequestActualStateCommandComputeLinkVelocity'), ('pybullet', 'b3GetLinkState'))
+             ('pybullet', 'b3RequestActualStateCommandComputeForwardKinematics'), ('pybullet', 'b3GetLinkState'))
 (STATE_INIT, SUBMIT, STATUS_TYPE, TORQUE_INIT, SET_TORQUE, STEP_INIT, CONTACT_INIT, FILTER_A, FILTER_B,
- CONTACT_INFORMATION, MEMCPY, CLOCK_GETTIME, COMPUTE_FORWARD_KINEMATICS, COMPUTE_LINK_VELOCITY,
- GET_LINK_STATE) = range(len(FUNCTIONS))
+ CONTACT_INFORMATION, MEMCPY, CLOCK_GETTIME, COMPUTE_FORWARD_KINEMATICS, GET_LINK_STATE) = range(len(FUNCTIONS))
 
 # struct b3LinkState, 33 doubles: the CoM's world position and orientation (x, y, z, w), the
 # inertial frame in the link's, the link frame's world position and orientation, the CoM's
-# linear and angular velocity (world axes), an AABB; a row of ``link_states``
+# velocities (not asked for here), an AABB; a row of ``link_states``
 LINK_STATE_DOUBLES = 33
 LINK_COM_POSITION = slice(0, 3)
 LINK_FRAME_POSITION, LINK_FRAME_ORIENTATION = slice(14, 17), slice(17, 21)
-LINK_LINEAR_VELOCITY, LINK_ANGULAR_VELOCITY = slice(21, 24), slice(24, 27)
 CLOCK_MONOTONIC = 1
 TORQUE_CONTROL = int(pybullet.TORQUE_CONTROL)
 
@@ -201,16 +198,12 @@ def read_state(functions, ids, positions, speeds, indices, q, v):
 
 
 @numba.njit(cache=True, nogil=True)
-def link_states(functions, ids, links, forward_kinematics, velocity, rows):
-    """pybullet.getLinkStates of ``links`` into ``rows`` (one struct b3LinkState a row): the
-    same request (the forward kinematics and the link velocities computed when asked) and the
-    same b3GetLinkState per link; OK or FAILED."""
+def link_states(functions, ids, links, rows):
+    """pybullet.getLinkStates(links, computeForwardKinematics=1) into ``rows`` (one struct
+    b3LinkState a row): the same request and the same b3GetLinkState per link; OK or FAILED."""
     handle = np.uint64(ids[HANDLE])
     command = _call_u64(functions[STATE_INIT], (handle, np.int32(ids[BODY])))
-    if velocity:
-        _call_i32(functions[COMPUTE_LINK_VELOCITY], (command, np.int32(1)))
-    if forward_kinematics:
-        _call_i32(functions[COMPUTE_FORWARD_KINEMATICS], (command, np.int32(1)))
+    _call_i32(functions[COMPUTE_FORWARD_KINEMATICS], (command, np.int32(1)))
     status = _call_u64(functions[SUBMIT], (handle, command))
     if _call_i32(functions[STATUS_TYPE], (status,)) != ACTUAL_STATE_UPDATE_COMPLETED:
         return FAILED
@@ -355,6 +348,8 @@ class CompiledSubsteps:
         self.contacts = np.zeros((CONTACT_CAPACITY, CONTACT_BYTES // 8))
         self.contact_ints = self.contacts.view(np.int32)
         links = pybullet.getNumJoints(body, physicsClientId=client)
+        self.links = np.arange(links, dtype=np.int64)   # every link but the base, as getNumJoints counts them
+        self._link_rows = np.zeros((links, LINK_STATE_DOUBLES))
         self.foot_of_link = np.full(links + 1, -1, dtype=np.int64)   # link index + 1 -> place in the foot sums
         for place, link in enumerate(feet.values()):
             self.foot_of_link[link + 1] = place
@@ -363,7 +358,6 @@ class CompiledSubsteps:
         self.ratio, self.smoothed = np.zeros(count), np.zeros(count)
         self._tanh = _tanh_loop(self.ratio, self.smoothed)
         self.sums = np.zeros(SUMS)
-        self._link_rows = {}   # number of links asked -> the rows link_states fills (one array each)
 
     def joint_states(self):
         """The joints' state now into ``q``, ``v`` (rad, rad/s)."""
@@ -390,13 +384,10 @@ class CompiledSubsteps:
         rows = self.contacts[:count].take(CONTACT_ROW, axis=1).tolist()
         return list(zip(self.contact_ints[:count, CONTACT_LINK_A].tolist(), map(tuple, rows)))
 
-    def link_states(self, links, forward_kinematics=False, velocity=False):
-        """pybullet.getLinkStates(links, computeLinkVelocity, computeForwardKinematics) as an
-        array, a struct b3LinkState a row (LINK_*: the fields); the same values to the bit."""
-        links = np.asarray(links, dtype=np.int64)
-        rows = self._link_rows.get(len(links))
-        if rows is None:
-            rows = self._link_rows[len(links)] = np.zeros((len(links), LINK_STATE_DOUBLES))
-        if link_states(self.functions, self.ids, links, forward_kinematics, velocity, rows) != OK:
+    def link_states(self):
+        """pybullet.getLinkStates of every link (``links``), forward kinematics computed, as an
+        array, a struct b3LinkState a row (LINK_*: the fields; the same array each call, refilled);
+        the same values to the bit."""
+        if link_states(self.functions, self.ids, self.links, self._link_rows) != OK:
             raise RuntimeError('PyBullet C API: the link state request did not complete')
-        return rows
+        return self._link_rows

@@ -113,7 +113,6 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         # the C API's path is made for the direct client (its state copy in the client's memory)
         use_compiled = world_cfg.get('compiled_substeps', True) and not use_gui
         self._compiled = self._compiled_substeps() if use_compiled else None
-        self._link_array = np.array(self._link_ids)
         self._sides = tuple(self.foot_links)   # the feet in the order of the compiled foot sums
 
     def _compiled_substeps(self):
@@ -401,7 +400,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         if self._compiled is not None:
             # one state request: the links' and, from the same state, the base's (pybullet's
             # getBasePositionAndOrientation and getBaseVelocity read q[0:7] and qdot[0:6] of one)
-            rows = self._compiled.link_states(self._link_array, forward_kinematics=True)
+            rows = self._compiled.link_states()   # the links of _link_ids, in their order
             base_q, base_u = self._compiled.positions[:7].tolist(), self._compiled.speeds[:6].tolist()
             pos, orn, twist = tuple(base_q[:3]), tuple(base_q[3:]), (tuple(base_u[:3]), tuple(base_u[3:]))
             coms = tuple(map(tuple, rows[:, pybullet_c_api.LINK_COM_POSITION].tolist()))
