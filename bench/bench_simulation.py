@@ -34,8 +34,10 @@ def hardware_config(compiled=True):
 
 def real_time_factor(model, use_bus):
     """(real-time factor, wall s per cycle, the cycle's substeps s (the firmware, the torques,
-    PyBullet's steps, the contact sums), PyBullet's stepSimulation s per cycle)."""
+    PyBullet's steps, the contact sums), PyBullet's stepSimulation s per cycle, whether the
+    substeps went through the C API)."""
     hw = build_hardware(model, hardware_config())
+    compiled = hw.world.compiled
     cycles = int(SIM_SECONDS / CYCLE)
     goals = {n: 2048 for n in model.joint_names}
     for name, table in hw.servos.tables.items():
@@ -59,7 +61,7 @@ def real_time_factor(model, use_bus):
         physics += hw.physics_time()
     wall = time.perf_counter() - t0
     hw.close()
-    return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles, physics / cycles
+    return SIM_SECONDS / wall, wall / cycles, stepped[0] / cycles, physics / cycles, compiled
 
 
 def process_ceiling(model, compiled=True):
@@ -87,16 +89,13 @@ def process_ceiling(model, compiled=True):
 def main():
     os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')  # as the node runs (the process inherits it)
     model = RobotModel.load()
-    with_bus, per_cycle_bus, substep_bus, physics_bus = real_time_factor(model, True)
-    without_bus, per_cycle_raw, substep_raw, physics_raw = real_time_factor(model, False)
+    with_bus, per_cycle_bus, substep_bus, physics_bus, compiled = real_time_factor(model, True)
+    without_bus, per_cycle_raw, substep_raw, physics_raw, _ = real_time_factor(model, False)
     ceiling, per_cycle_process, own_process, physics_process = process_ceiling(model)
     floor_ratio = per_cycle_process / physics_process
     process_python_ms = (own_process - physics_process) * 1e3
     module_ceiling, module_per_cycle, module_own, module_physics = process_ceiling(model, compiled=False)
     module_python_ms = (module_own - module_physics) * 1e3
-    probe = build_hardware(model, hardware_config())
-    compiled = probe.world.compiled
-    probe.close()
     write_result('simulation', {
         'simulated_seconds': SIM_SECONDS,
         'physics_hz': 1.0 / load_hardware_config()['world']['physics_dt'],

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.robot.kinematics import skew
+
 _UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -28,8 +30,7 @@ class TorsoLevellingParams:
 
 def axis_angle_matrix(axis, angle):
     """The rotation of ``angle`` (rad) about the unit ``axis`` (Rodrigues)."""
-    x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    k = skew(axis)
     return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
 
 

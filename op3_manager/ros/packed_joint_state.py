@@ -1,7 +1,7 @@
 """sensor_msgs/JointState whose names are packed once: the node's per-cycle JointState messages
 (present, goal, /joint_states) always carry the same twenty names, and genpy's serialize encodes
 and packs each name anew for every message (about 30 us of a message's 35 here). The bytes are
-genpy's, to the bit (test_ros_conversions.py)."""
+genpy's, to the bit (test_packed_joint_state.py)."""
 import struct
 
 from sensor_msgs.msg import JointState
