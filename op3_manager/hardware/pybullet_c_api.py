@@ -26,11 +26,10 @@ import struct
 import numba
 import numpy as np
 import pybullet
-from llvmlite import ir
 from numba.core import types
-from numba.extending import intrinsic
 
 from op3_manager.hardware.firmware_kernel import firmware_period
+from op3_manager.native_calls import foreign_call
 
 MAX_PHYSICS_CLIENTS = 1024            # pybullet.c's client table
 CONTACT_CAPACITY = 256                 # contact points a substep may report (four per touching link)
@@ -125,25 +124,7 @@ def client_handle(client, body):
     return handle
 
 
-def _foreign_call(restype):
-    """A compiled call of a C function at an address (uint64) with a tuple of arguments, each of
-    the numba type the C parameter is (uint64 for pointers, int32, float64), returning
-    ``restype``: so that the kernels are cached on disk like the firmware's (a ctypes function
-    inside them would make their code depend on this process's addresses)."""
-    @intrinsic
-    def call(typingctx, address, arguments):
-        def codegen(context, builder, signature, values):
-            types_in = signature.args[1].types
-            returns = ir.VoidType() if restype is types.void else context.get_value_type(restype)
-            function = ir.FunctionType(returns, [context.get_value_type(t) for t in types_in])
-            pointer = builder.inttoptr(values[0], function.as_pointer())
-            result = builder.call(pointer, [builder.extract_value(values[1], i) for i in range(len(types_in))])
-            return context.get_dummy_value() if restype is types.void else result
-        return restype(address, arguments), codegen
-    return call
-
-
-_call_u64, _call_i32, _call_void = _foreign_call(types.uint64), _foreign_call(types.int32), _foreign_call(types.void)
+_call_u64, _call_i32, _call_void = foreign_call(types.uint64), foreign_call(types.int32), foreign_call(types.void)
 
 # the C functions the kernels call, in the order of the address array they are handed
 FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3SubmitClientCommandAndWaitStatus'),

@@ -7,6 +7,10 @@ Units: rad, rad/s, s; J maps joint rates to task rates in whatever frame the cal
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
+from op3_manager.robot.kinematics_kernel import SOLVED, CompiledDls
+
+_compiled = []   # [CompiledDls or None], decided at the first step: the kernel where it matches numpy here
+
 
 def damped_pseudo_inverse_solve(jacobian, task_rate, sigma):
     """qdot = J^T (J J^T + sigma I)^-1 task_rate. The system through LAPACK's gesv directly (what
@@ -26,7 +30,39 @@ def dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate
     scalar K (1/s); q, lower, upper: (n,) joint positions and limits (rad); dt: step (s);
     max_rate: optional (n,) or scalar joint-speed bound (rad/s), applied by uniform scaling.
     Returns qdot (n,) such that lower <= q + dt qdot <= upper.
+    The usual case (no joint limit within the step) through kinematics_kernel's CompiledDls
+    where it gives this function's numpy to the bit on this machine.
     """
+    kernel = compiled_kernel()
+    if kernel is not None:
+        jacobian = np.ascontiguousarray(jacobian, dtype=float)
+        m, n = jacobian.shape
+        rates = None if max_rate is None else _float_vector(max_rate, n)
+        qdot, status = kernel.step(jacobian, _float_vector(v_ref, m), _float_vector(error, m), _float_vector(gains, m),
+                                   _float_vector(q, n), _float_vector(lower, n), _float_vector(upper, n), float(dt),
+                                   float(sigma), rates)
+        if status == SOLVED:
+            return qdot
+    return numpy_dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate, max_passes)
+
+
+def compiled_kernel():
+    """The compiled DLS step, or None where it cannot be had or does not match numpy here."""
+    if not _compiled:
+        kernel = CompiledDls.build()
+        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_dls_step) else None)
+    return _compiled[0]
+
+
+def _float_vector(value, size):
+    """A contiguous float64 (size,) array of value, a scalar made a full array (the same
+    products as numpy's broadcast of it)."""
+    value = np.asarray(value, dtype=float)
+    return np.full(size, float(value)) if value.ndim == 0 else np.ascontiguousarray(value)
+
+
+def numpy_dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate=None, max_passes=4):
+    """dls_step in numpy: its reference, and its path when a joint limit is within the step."""
     task_rate = np.asarray(v_ref, dtype=float) + np.asarray(gains, dtype=float) * np.asarray(error, dtype=float)
     q = np.asarray(q, dtype=float)
     qdot = damped_pseudo_inverse_solve(jacobian, task_rate, sigma)

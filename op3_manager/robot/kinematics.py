@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.robot.kinematics_kernel import CompiledKinematics
+
 
 def cross(a, b):
     """a x b of 3-vectors or (n, 3) rows: np.cross's own products and differences (the same to
@@ -87,9 +89,11 @@ class SupportTask:
 
 
 class Kinematics:
-    """Precomputed tree of the model's URDF; all per-cycle work is array arithmetic."""
+    """Precomputed tree of the model's URDF; all per-cycle work is array arithmetic: compiled
+    (kinematics_kernel.py) where the kernels give this numpy's results to the bit on this
+    machine, checked when it is built (``compiled``), else this module's numpy."""
 
-    def __init__(self, model):
+    def __init__(self, model, compiled=True):
         robot = model.urdf
         children = {}
         for joint in robot.joints:
@@ -175,6 +179,10 @@ class Kinematics:
         self.sole_index = {side: self.link_index[link] for side, link in model.sole_links.items()}
         self.base_index = self.link_index[model.base_link]
         self._frames_kept, self._tasks_kept = {}, {}  # the last results, by joints (and support)
+        kernels = CompiledKinematics.build(self) if compiled else None
+        if kernels is not None and not kernels.matches(self, self._numpy_frames, self._numpy_support_task):
+            kernels = None
+        self.compiled = kernels
 
     # ------------------------------------------------------------------ forward kinematics
     def frames(self, q):
@@ -201,6 +209,9 @@ class Kinematics:
             del kept[next(iter(kept))]  # the oldest
 
     def _compute_frames(self, q):
+        return self._numpy_frames(q) if self.compiled is None else self.compiled.frames(q)
+
+    def _numpy_frames(self, q):
         # Rodrigues' rotation of each revolute joint (a fixed joint's frame is its origin)
         theta = q[self._revolute_q]
         s = np.sin(theta)[:, None, None]
@@ -274,6 +285,14 @@ class Kinematics:
         return sole_from_base[:3, :3] @ (total_moment / self.total_mass) + sole_from_base[:3, 3]
 
     def _compute_support_task(self, q, support, frames):
+        if self.compiled is None:
+            return self._numpy_support_task(q, support, frames)
+        com, sole_from_base, swing_pose, jacobian = self.compiled.support_task(frames, support)
+        return SupportTask(support=support, com=com, torso_rotation=sole_from_base[:3, :3],
+                           torso_position=sole_from_base[:3, 3], swing_pose=swing_pose, jacobian=jacobian,
+                           support_pose_in_base=frames[self.sole_index[support]])
+
+    def _numpy_support_task(self, q, support, frames):
         swing = 'right' if support == 'left' else 'left'
         weighted = self._mass_column * self.link_coms(frames)
         total_moment = weighted.sum(axis=0)
@@ -320,9 +339,7 @@ def _child_of(robot, joint_name):
 def rotation_error(reference, actual):
     """Rotation vector (rad, in the common frame) taking actual to reference: log(Rr Ra^T)."""
     r = reference @ actual.T
-    r00, r01, r02 = r[0]
-    r10, r11, r12 = r[1]
-    r20, r21, r22 = r[2]
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()   # Python floats: the same arithmetic, quicker
     cos_angle = min(1.0, max(-1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cos_angle)
     vee = np.array([r21 - r12, r02 - r20, r10 - r01])

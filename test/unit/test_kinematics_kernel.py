@@ -1,0 +1,73 @@
+"""The compiled kinematics (kinematics_kernel.py) against the numpy it stands for, to the bit: the
+walking verdicts and every figure measured with numpy's kinematics rest on it."""
+import numpy as np
+import pytest
+
+from op3_manager.robot import dls
+from op3_manager.robot.kinematics import Kinematics
+from op3_manager.robot.kinematics_kernel import numpy_gemv, same_bits
+
+TASK_FIELDS = ('com', 'torso_rotation', 'torso_position', 'swing_pose', 'jacobian', 'support_pose_in_base')
+
+
+def _fma_cpu():
+    with open('/proc/cpuinfo') as info:
+        return any(line.startswith('flags') and ' fma ' in line + ' ' for line in info)
+
+
+@pytest.fixture(scope='module')
+def numpy_kin(model):
+    return Kinematics(model, compiled=False)
+
+
+def test_the_kernels_are_used_where_numpy_runs_on_openblas_on_a_cpu_with_fma(kin, numpy_kin):
+    """Where numpy's products run on OpenBLAS's FMA kernels (this project's machines), the kernels
+    match them and are used; numpy's path is kept for the rest and on request."""
+    assert numpy_kin.compiled is None
+    gemv = numpy_gemv()
+    if gemv is not None and _fma_cpu() and 'openblas' in np.__config__.CONFIG['Build Dependencies']['blas']['name']:
+        assert kin.compiled is not None
+        assert dls.compiled_kernel() is not None
+
+
+def test_frames_and_support_task_equal_numpys_to_the_bit(model, kin, numpy_kin):
+    """Every link's frame and both supports' tasks on joints drawn over the whole range and near
+    the walking poses (the sign of a zero included)."""
+    assert kin.compiled is not None
+    rng = np.random.default_rng(21)
+    lo, hi = model.lower_limits(), model.upper_limits()
+    poses = [lo + (hi - lo) * rng.random(len(lo)) for _ in range(150)]
+    poses += [model.init_pose() + rng.normal(0.0, 0.05, len(lo)) for _ in range(150)]
+    poses += [np.zeros(len(lo)), model.init_pose()]
+    for q in poses:
+        assert same_bits(kin.frames(q), numpy_kin.frames(q))
+        for support in ('left', 'right'):
+            compiled, reference = kin.support_task(q, support), numpy_kin.support_task(q, support)
+            for field in TASK_FIELDS:
+                assert same_bits(getattr(compiled, field), getattr(reference, field)), (field, support)
+
+
+def test_dls_step_equals_numpys_to_the_bit(model, kin):
+    """The usual case through the kernel, joint limits within the step through numpy's passes:
+    both give numpy's qdot, with gains and rate bounds as scalars or arrays."""
+    assert dls.compiled_kernel() is not None
+    rng = np.random.default_rng(22)
+    leg = np.array([model.joint_index[n] for n in model.leg_joints])
+    lo, hi = model.lower_limits(model.leg_joints), model.upper_limits(model.leg_joints)
+    solved = limited = 0
+    for k in range(400):
+        q = model.init_pose() + rng.normal(0.0, 0.03 if k % 4 else 0.5, len(model.joint_names))
+        q[leg] = np.clip(q[leg], lo, hi)
+        task = kin.support_task(q, 'left' if k % 2 else 'right')
+        v_ref, error = rng.normal(0.0, 0.05, 12), rng.normal(0.0, 0.01, 12)
+        gains = 50.0 if k % 3 else rng.uniform(10.0, 80.0, 12)
+        max_rate = (None, 6.0, rng.uniform(1.0, 8.0, 12))[k % 3]
+        args = (task.jacobian, v_ref, error, gains, q[leg], lo, hi, 0.008, 1e-3)
+        qdot = dls.dls_step(*args, max_rate=max_rate)
+        assert same_bits(qdot, dls.numpy_dls_step(*args, max_rate=max_rate))
+        q_next = q[leg] + 0.008 * dls.damped_pseudo_inverse_solve(task.jacobian, v_ref + gains * error, 1e-3)
+        if ((q_next <= hi) & (q_next >= lo)).all():
+            solved += 1
+        else:
+            limited += 1
+    assert solved > 100 and limited > 20, (solved, limited)
