@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from op3_manager.robot.kinematics import skew
+from op3_manager.robot.kinematics import cross, skew
 
 _UP = np.array([0.0, 0.0, 1.0])
 
@@ -46,7 +46,7 @@ class TorsoLevelling:
         normal in the world (a unit 3-vector): about the horizontal axis that takes the normal
         to the vertical, by min(gain x (tilt - dead zone), cap); the identity within the dead zone."""
         normal = np.asarray(sole_normal, dtype=float)
-        axis = np.cross(normal, _UP)
+        axis = cross(normal, _UP)
         sine = float(np.linalg.norm(axis))
         tilt = math.atan2(sine, float(normal @ _UP))
         if tilt <= self.dead_zone or sine < 1e-12:
