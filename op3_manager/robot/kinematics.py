@@ -269,11 +269,15 @@ class Kinematics:
 
     def support_com(self, q, support, frames=None):
         """(CoM (3,), torso rotation (3x3)) in the ``support`` sole's frame: support_task's com and
-        torso_rotation, to the bit, without its Jacobian (a kept support_task is used as it is)."""
+        torso_rotation, to the bit, without its Jacobian in numpy (a kept support_task is used as
+        it is; with the compiled kernels, where the Jacobian costs little, support_task itself)."""
         q = np.asarray(q, dtype=float)
         q_key = q.tobytes()
         task = self._tasks_kept.get((q_key, support))
         if task is not None:
+            return task.com, task.torso_rotation
+        if self.compiled is not None and frames is None:
+            task = self.support_task(q, support)
             return task.com, task.torso_rotation
         frames = self._frames_of(q, q_key) if frames is None else frames
         total_moment = (self._mass_column * self.link_coms(frames)).sum(axis=0)

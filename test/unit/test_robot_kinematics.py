@@ -9,7 +9,7 @@ import pytest
 from op3_manager import config as cfg
 from op3_manager.robot.dls import dls_step
 from op3_manager.robot.kdl_tree import KdlChains
-from op3_manager.robot.kinematics import cross, inverse_transform, rotation_error
+from op3_manager.robot.kinematics import Kinematics, cross, inverse_transform, rotation_error
 
 N_RANDOM = 100
 
@@ -222,9 +222,13 @@ def test_robot_description_drops_only_the_root_links_inertia():
     assert len(list(published.iter('joint'))) == len(list(original.iter('joint')))
 
 
-def test_the_shortcuts_equal_what_they_stand_for_to_the_bit(model, kin):
+@pytest.mark.parametrize('compiled', [True, False])
+def test_the_shortcuts_equal_what_they_stand_for_to_the_bit(model, compiled):
     """cross is np.cross, support_com and sole_from_base are support_task's CoM and torso pose,
-    to the bit (the walking verdicts rest on it), on joints the kinematics has not seen."""
+    to the bit (the walking verdicts rest on it), on joints the kinematics has not seen; with the
+    compiled kernels and with numpy's path (where support_com skips the Jacobian)."""
+    kin = Kinematics(model, compiled=compiled)
+    assert compiled or kin.compiled is None
     rng = np.random.default_rng(11)
     a, b = rng.normal(size=(12, 3)), rng.normal(size=(12, 3))
     assert np.array_equal(cross(a, b), np.cross(a, b)) and np.array_equal(cross(a[0], b[0]), np.cross(a[0], b[0]))
