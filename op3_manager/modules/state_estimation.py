@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from op3_manager.modules.measured_com_kernel import CompiledMeasuredCom
 from op3_manager.robot.kinematics import cross, matrix_from_quaternion, skew
 
 
@@ -28,10 +29,26 @@ def rotation_between(a, b):
     return np.eye(3) + k + k @ k / (1.0 + c)
 
 
+_compiled = []   # [CompiledMeasuredCom or None], decided at the first call
+
+
 def measured_com(support_com, sole_pose, imu_quaternion=None):
     """The CoM in odom (3-vector) from the measured joints' (CoM, torso rotation) in the sole's
     frame (robot/kinematics.support_com), the sole's 4x4 odom pose and the IMU's (x, y, z, w)
-    orientation (None: the chain alone)."""
+    orientation (None: the chain alone). Through measured_com_kernel.py where it gives this
+    function's numpy to the bit on this machine."""
+    if not _compiled:
+        kernel = CompiledMeasuredCom.build()
+        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_measured_com) else None)
+    kernel = _compiled[0]
+    com_in_sole, torso_rotation = support_com
+    if kernel is not None and kernel.handles(com_in_sole, torso_rotation, sole_pose):
+        return kernel.measured_com(com_in_sole, torso_rotation, sole_pose, imu_quaternion)
+    return numpy_measured_com(support_com, sole_pose, imu_quaternion)
+
+
+def numpy_measured_com(support_com, sole_pose, imu_quaternion=None):
+    """measured_com in numpy: its reference, and its path for other operand layouts."""
     com_in_sole, torso_rotation = support_com
     if imu_quaternion is not None:
         imu = matrix_from_quaternion(imu_quaternion)

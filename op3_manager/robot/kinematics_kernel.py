@@ -34,17 +34,17 @@ _call_void = foreign_call(types.void)
 # CBLAS's enums (cblas.h)
 ROW_MAJOR, COLUMN_MAJOR, TRANSPOSED = 101, 102, 112
 
-# where numpy's BLAS may export cblas_dgemv, with its integers' width
-GEMV_SYMBOLS = (('scipy_cblas_dgemv64_', np.int64), ('cblas_dgemv64_', np.int64),
-                ('scipy_cblas_dgemv', np.int32), ('cblas_dgemv', np.int32))
+# the names numpy's BLAS may export a cblas routine under, with its integers' width
+BLAS_SYMBOLS = (('scipy_cblas_%s64_', np.int64), ('cblas_%s64_', np.int64), ('scipy_cblas_%s', np.int32),
+                ('cblas_%s', np.int32))
 
 # the kernels' results besides their arrays
 SOLVED, LIMIT_IN_REACH, SINGULAR = 0, 1, 2
 
 
-def numpy_gemv():
-    """(address, integer type) of cblas_dgemv in a BLAS library this process has loaded, numpy's
-    own first (the libraries shipped in the directory beside numpy's), or None."""
+def numpy_blas(routine):
+    """(address, integer type) of cblas_<routine> (e.g. 'dgemv') in a BLAS library this process
+    has loaded, numpy's own first (the libraries shipped in the directory beside numpy's), or None."""
     try:
         with open('/proc/self/maps') as maps:
             paths = {line.split()[-1] for line in maps if '.so' in line and 'blas' in line.lower()}
@@ -56,10 +56,15 @@ def numpy_gemv():
             library = ctypes.CDLL(path)
         except OSError:
             continue
-        for symbol, integer in GEMV_SYMBOLS:
-            if hasattr(library, symbol):
-                return ctypes.cast(getattr(library, symbol), ctypes.c_void_p).value, integer
+        for pattern, integer in BLAS_SYMBOLS:
+            if hasattr(library, pattern % routine):
+                return ctypes.cast(getattr(library, pattern % routine), ctypes.c_void_p).value, integer
     return None
+
+
+def numpy_gemv():
+    """numpy_blas('dgemv'): the matrix-vector product numpy's matmul calls."""
+    return numpy_blas('dgemv')
 
 
 def scipy_gesv():

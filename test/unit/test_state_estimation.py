@@ -53,3 +53,28 @@ def test_measured_com_turns_the_chain_by_the_tilt_the_imu_sees():
     moved = measured_com(flat, sole, quaternion)
     assert moved[1] == pytest.approx(-0.2 * math.sin(0.1), abs=1e-9)
     assert moved[2] == pytest.approx(0.2 * math.cos(0.1), abs=1e-9)
+
+
+def test_the_compiled_measured_com_equals_numpys_to_the_bit(model, kin):
+    """measured_com through its kernel (where numpy runs on OpenBLAS, as here) gives its numpy's
+    CoM to the bit, on the support tasks of joints near the walking poses and random IMU tilts
+    and sole poses; other operand layouts go through numpy."""
+    from op3_manager.modules import state_estimation
+    from op3_manager.modules.measured_com_kernel import CompiledMeasuredCom
+    from op3_manager.robot.kinematics_kernel import same_bits
+    measured_com(kin.support_com(model.init_pose(), 'left'), np.eye(4), (0.0, 0.0, 0.0, 1.0))
+    kernel = state_estimation._compiled[0]
+    if kin.compiled is not None:      # the same BLAS that the kinematics' kernels match
+        assert kernel is not None
+    rng = np.random.default_rng(31)
+    for k in range(200):
+        q = model.init_pose() + rng.normal(0.0, 0.05, len(model.joint_names))
+        support = kin.support_com(q, 'left' if k % 2 else 'right')
+        pose = np.eye(4)
+        pose[:3, :3], pose[:3, 3] = _rot_x(rng.normal(0.0, 0.5)), rng.normal(0.0, 1.0, 3)
+        axis = rng.normal(0.0, 1.0, 3)
+        half = rng.normal(0.0, 0.05)
+        imu = None if k % 5 == 0 else tuple(np.append(math.sin(half) * axis / np.linalg.norm(axis), math.cos(half)))
+        assert CompiledMeasuredCom.handles(support[0], support[1], pose)
+        assert same_bits(measured_com(support, pose, imu), state_estimation.numpy_measured_com(support, pose, imu))
+    assert not CompiledMeasuredCom.handles(support[0], support[1], np.asfortranarray(pose))
