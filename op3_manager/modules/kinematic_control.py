@@ -24,7 +24,7 @@ import numpy as np
 
 from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import check_keys
-from op3_manager.robot.dls import dls_step
+from op3_manager.robot.dls import compiled_kernel, dls_step
 from op3_manager.robot.geometry import yaw_matrix
 from op3_manager.robot.kinematics import Kinematics, cross, inverse_transform, rotation_error
 
@@ -55,6 +55,7 @@ class KinematicController:
     def __init__(self, model, params, kinematics=None):
         self.model = model
         self.kin = kinematics or Kinematics(model)
+        compiled_kernel()   # the DLS kernel built, checked and loaded here, not in the first cycle
         self.leg_index = np.array([model.joint_index[n] for n in model.leg_joints])
         self.lower = model.lower_limits(model.leg_joints)
         self.upper = model.upper_limits(model.leg_joints)

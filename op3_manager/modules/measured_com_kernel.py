@@ -97,15 +97,19 @@ class CompiledMeasuredCom:
 
     def matches(self, numpy_measured_com, samples=16):
         """Whether the kernel gives numpy_measured_com's (state_estimation's numpy) CoM to the bit,
-        on random tilts and poses with the layouts ``handles`` admits, with and without the IMU."""
+        on random tilts and poses with the layouts ``handles`` admits, read-only or not, with and
+        without the IMU (each a specialization numba loads: here, ahead of the loop)."""
         rng = np.random.default_rng(0)
         for k in range(samples):
             frame = np.eye(4)
             frame[:3, :3] = _random_rotation(rng, 0.3)
+            com_in_sole = rng.normal([0.0, 0.0, 0.2], 0.03)
+            if k % 4 < 2:     # read-only, as a kept support task's (numba compiles it apart)
+                for value in (com_in_sole, frame):
+                    value.flags.writeable = False
             torso_rotation = frame[:3, :3] if k % 2 else np.ascontiguousarray(frame[:3, :3])
             sole_pose = np.eye(4)
             sole_pose[:3, :3], sole_pose[:3, 3] = _random_rotation(rng, 3.0), rng.normal(0.0, 1.0, 3)
-            com_in_sole = rng.normal([0.0, 0.0, 0.2], 0.03)
             axis = rng.normal(0.0, 1.0, 3)
             half = 0.5 * rng.normal(0.0, 0.1)
             imu = None if k % 4 == 3 else tuple(np.append(np.sin(half) * axis / np.linalg.norm(axis), np.cos(half)))

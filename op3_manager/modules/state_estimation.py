@@ -37,14 +37,20 @@ def measured_com(support_com, sole_pose, imu_quaternion=None):
     frame (robot/kinematics.support_com), the sole's 4x4 odom pose and the IMU's (x, y, z, w)
     orientation (None: the chain alone). Through measured_com_kernel.py where it gives this
     function's numpy to the bit on this machine."""
-    if not _compiled:
-        kernel = CompiledMeasuredCom.build()
-        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_measured_com) else None)
-    kernel = _compiled[0]
+    kernel = compiled_measured_com()
     com_in_sole, torso_rotation = support_com
     if kernel is not None and kernel.handles(com_in_sole, torso_rotation, sole_pose):
         return kernel.measured_com(com_in_sole, torso_rotation, sole_pose, imu_quaternion)
     return numpy_measured_com(support_com, sole_pose, imu_quaternion)
+
+
+def compiled_measured_com():
+    """The compiled measured_com, or None where it cannot be had or does not match numpy here;
+    built and checked at the first call (the walking module makes it when it is built)."""
+    if not _compiled:
+        kernel = CompiledMeasuredCom.build()
+        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_measured_com) else None)
+    return _compiled[0]
 
 
 def numpy_measured_com(support_com, sole_pose, imu_quaternion=None):

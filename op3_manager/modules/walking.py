@@ -45,7 +45,7 @@ from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.slip_observer import SlipObserver
 from op3_manager.modules.step_adaptation import MovedStep, landing_offset
-from op3_manager.modules.state_estimation import CoMEstimator, measured_com
+from op3_manager.modules.state_estimation import CoMEstimator, compiled_measured_com, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.torso_levelling import TorsoLevelling
 from op3_manager.modules.velocity_walk import (VelocityCommand, VelocityWalkParams, first_swing, saturate,
@@ -131,6 +131,7 @@ class WalkingModule(MotionModule):
         super().initialize(control_cycle_ms, robot)
         self.result = {j.name: DynamixelState() for j in robot.joints}
         self.kin = Kinematics(robot)
+        compiled_measured_com()   # its kernel built, checked and loaded here, not in the first walking cycle
         p = self.p
         slip = SlipObserver(p.slip_observer, self.control_cycle) if p.slip_observer.enabled else None
         self.odom = LegOdometry(self.kin, robot.config['imu_link'], slip)

@@ -302,9 +302,12 @@ class CompiledKinematics:
             frames = numpy_frames(q)
             if not same_bits(frames, self.frames(q)):
                 return False
-            for support in ('left', 'right'):
+            kept = frames.copy()
+            kept.flags.writeable = False       # as Kinematics keeps them: numba compiles read-only
+            for support in ('left', 'right'):  # arrays apart, so the check loads both, ahead of the loop
                 task = numpy_task(q, support, frames)
-                com, sole_from_base, swing_pose, jacobian = self.support_task(frames, support)
+                com, sole_from_base, swing_pose, jacobian = self.support_task(kept if support == 'left' else frames,
+                                                                              support)
                 if not (same_bits(task.com, com) and same_bits(task.torso_rotation, sole_from_base[:3, :3])
                         and same_bits(task.torso_position, sole_from_base[:3, 3])
                         and same_bits(task.swing_pose, swing_pose) and same_bits(task.jacobian, jacobian)):
@@ -335,11 +338,13 @@ class CompiledDls:
 
     def matches(self, numpy_step, samples=8):
         """Whether the kernel gives numpy_step's (dls.py's own numpy) qdot to the bit here, on
-        random 12x12 Jacobians with no joint limit in reach, with and without a rate bound."""
+        random 12x12 Jacobians with no joint limit in reach, with and without a rate bound,
+        read-only or not (each a specialization numba loads: here, ahead of the loop)."""
         rng = np.random.default_rng(0)
         lower, upper = np.full(12, -np.inf), np.full(12, np.inf)
         for k in range(samples):
             jacobian = rng.normal(0.0, 0.1, (12, 12))
+            jacobian.flags.writeable = k % 4 < 2     # the kept tasks' Jacobians are read-only
             v_ref, error, gains = rng.normal(0.0, 0.1, 12), rng.normal(0.0, 0.01, 12), np.full(12, 50.0)
             max_rate = np.full(12, 0.5) if k % 2 else None
             qdot, status = self.step(jacobian, v_ref, error, gains, np.zeros(12), lower, upper, 0.008, 1e-3, max_rate)

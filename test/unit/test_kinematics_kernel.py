@@ -1,5 +1,9 @@
 """The compiled kinematics (kinematics_kernel.py) against the numpy it stands for, to the bit: the
 walking verdicts and every figure measured with numpy's kinematics rest on it."""
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -71,3 +75,36 @@ def test_dls_step_equals_numpys_to_the_bit(model, kin):
         else:
             limited += 1
     assert solved > 100 and limited > 20, (solved, limited)
+
+
+WALK_SCRIPT = """
+import json
+from op3_manager.evaluation.in_process import InProcessRobot
+from op3_manager.modules.measured_com_kernel import measured_com_kernel
+from op3_manager.modules.navigator import NavigationGoal
+from op3_manager.robot.kinematics_kernel import dls_kernel, frames_kernel, support_task_kernel
+kernels = (frames_kernel, support_task_kernel, dls_kernel, measured_com_kernel)
+with InProcessRobot() as robot:
+    built = [len(kernel.signatures) for kernel in kernels]
+    manager, controller = robot.manager, robot.controller
+    robot.step()
+    robot.stand_up()
+    while manager.now < 9.0:
+        robot.step()
+    manager.submit(lambda: controller.send_command('navigator', NavigationGoal(0.2, 0.0, 0.0, frame='stance')))
+    for _ in range(400):
+        robot.step()
+    walking = controller.modules['walking_module'].walk is not None
+    print(json.dumps({'walking': walking, 'built': built, 'after': [len(kernel.signatures) for kernel in kernels]}))
+"""
+
+
+def test_a_walk_loads_no_kernel_specialization_its_modules_did_not_load_when_built():
+    """numba compiles (or loads from its cache) one specialization per argument layout, at the
+    first call that needs it: 5-20 ms. The checks at construction make every specialization the
+    cycle uses, so none is made inside the loop (the first walking cycle took 10-12 ms when one
+    was). In a process of its own: the other tests here have made specializations already."""
+    run = subprocess.run([sys.executable, '-c', WALK_SCRIPT], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    counts = json.loads(run.stdout.strip().splitlines()[-1])
+    assert counts['walking'] and all(counts['built']) and counts['after'] == counts['built'], counts
