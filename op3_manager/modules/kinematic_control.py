@@ -24,9 +24,10 @@ import numpy as np
 
 from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import check_keys
+from op3_manager.modules.deflection_kernel import CompiledLegTorques, numpy_leg_torques
 from op3_manager.robot.dls import compiled_kernel, dls_step
 from op3_manager.robot.geometry import yaw_matrix
-from op3_manager.robot.kinematics import Kinematics, cross, inverse_transform, rotation_error
+from op3_manager.robot.kinematics import Kinematics, inverse_transform, rotation_error
 
 
 def _task_error(task, com_target, torso_target, other_target):
@@ -56,6 +57,10 @@ class KinematicController:
         self.model = model
         self.kin = kinematics or Kinematics(model)
         compiled_kernel()   # the DLS kernel built, checked and loaded here, not in the first cycle
+        # the deflection's torques compiled where they give numpy's to the bit (deflection_kernel.py)
+        leg_torques = CompiledLegTorques.build(self.kin)
+        self.leg_torques = leg_torques if leg_torques is not None and leg_torques.matches(
+            self.kin, lambda *args: numpy_leg_torques(self.kin, *args)) else None
         self.leg_index = np.array([model.joint_index[n] for n in model.leg_joints])
         self.lower = model.lower_limits(model.leg_joints)
         self.upper = model.upper_limits(model.leg_joints)
@@ -179,20 +184,10 @@ class KinematicController:
         force = weight * up
         if com_acc is not None:
             force = force + self.kin.total_mass * (sole_axes @ com_acc)
-        torque = np.zeros(12)
-        other = 'right' if support == 'left' else 'left'
-        for side, share in ((support, support_weight), (other, 1.0 - support_weight)):
-            if share <= 1e-6:
-                continue
-            cols = slice(0, 6) if side == 'left' else slice(6, 12)
-            links = self.kin.leg_links[side]
-            axes = (frames[links, :3, :3] @ self.kin.axis[links, :, None])[:, :, 0]
-            sole = frames[self.kin.sole_index[side]]
-            point = sole[:3, 3]
-            if cop is not None and side == support and share >= 1.0 - 1e-6:
-                point = point + sole[:3, :3] @ cop
-            lever = point - frames[links, :3, 3]
-            torque[cols] = -cross(axes, lever) @ (share * force)
+        if self.leg_torques is not None:
+            torque = self.leg_torques.leg_torques(frames, support, support_weight, force, cop)
+        else:
+            torque = numpy_leg_torques(self.kin, frames, support, support_weight, force, cop)
         if support_weight >= 1.0 - 1e-6 and self.compensate_swing:
             swing_cols = slice(6, 12) if support == 'left' else slice(0, 6)
             torque[swing_cols] = weight * self.kin.support_task(q, support, frames).com_jacobian[2][swing_cols]

@@ -77,13 +77,32 @@ def test_dls_step_equals_numpys_to_the_bit(model, kin):
     assert solved > 100 and limited > 20, (solved, limited)
 
 
+def test_the_deflections_leg_torques_equal_numpys_to_the_bit(model, kin):
+    """The deflection feed-forward's torques through deflection_kernel.py: numpy's, on joints near
+    the walking poses, every share of the support, forces with accelerations and CoPs or none."""
+    from op3_manager.modules.deflection_kernel import CompiledLegTorques, numpy_leg_torques
+    compiled = CompiledLegTorques.build(kin)
+    assert compiled is not None
+    rng = np.random.default_rng(23)
+    for k in range(300):
+        q = model.init_pose() + rng.normal(0.0, 0.05, len(model.joint_names))
+        frames = kin.frames(q)
+        support = ('left', 'right')[k % 2]
+        weight = (1.0, 0.0, rng.uniform(), 1.0, 1e-7)[k % 5]
+        force = rng.normal([0.0, 0.0, 30.9], 2.0)
+        cop = (rng.normal(0.0, 0.02, 3), None)[k % 3 == 0]
+        assert same_bits(compiled.leg_torques(frames, support, weight, force, cop),
+                         numpy_leg_torques(kin, frames, support, weight, force, cop)), k
+
+
 WALK_SCRIPT = """
 import json
 from op3_manager.evaluation.in_process import InProcessRobot
+from op3_manager.modules.deflection_kernel import leg_torques_kernel
 from op3_manager.modules.measured_com_kernel import measured_com_kernel
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.robot.kinematics_kernel import dls_kernel, frames_kernel, support_task_kernel
-kernels = (frames_kernel, support_task_kernel, dls_kernel, measured_com_kernel)
+kernels = (frames_kernel, support_task_kernel, dls_kernel, measured_com_kernel, leg_torques_kernel)
 with InProcessRobot() as robot:
     built = [len(kernel.signatures) for kernel in kernels]
     manager, controller = robot.manager, robot.controller
@@ -94,8 +113,10 @@ with InProcessRobot() as robot:
     manager.submit(lambda: controller.send_command('navigator', NavigationGoal(0.2, 0.0, 0.0, frame='stance')))
     for _ in range(400):
         robot.step()
-    walking = controller.modules['walking_module'].walk is not None
-    print(json.dumps({'walking': walking, 'built': built, 'after': [len(kernel.signatures) for kernel in kernels]}))
+    walker = controller.modules['walking_module']
+    compiled = walker.kin.compiled is not None and walker.ik.leg_torques is not None
+    after = [len(kernel.signatures) for kernel in kernels]
+    print(json.dumps({'walking': walker.walk is not None, 'compiled': compiled, 'built': built, 'after': after}))
 """
 
 
@@ -107,4 +128,5 @@ def test_a_walk_loads_no_kernel_specialization_its_modules_did_not_load_when_bui
     run = subprocess.run([sys.executable, '-c', WALK_SCRIPT], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]
     counts = json.loads(run.stdout.strip().splitlines()[-1])
-    assert counts['walking'] and all(counts['built']) and counts['after'] == counts['built'], counts
+    assert counts['walking'] and counts['compiled'], counts
+    assert all(counts['built']) and counts['after'] == counts['built'], counts
