@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from op3_manager.robot.kinematics import cross
-from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, _gemv, numpy_gemv, same_bits
+from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, BlasBinding, _gemv, same_bits
 
 
 @numba.njit(cache=True, nogil=True)
@@ -64,10 +64,9 @@ class CompiledLegTorques:
     """The kernel bound to one Kinematics' legs and to this process's BLAS; ``build`` gives None
     where that BLAS cannot be found."""
 
-    def __init__(self, kinematics, gemv, blas_integer):
+    def __init__(self, kinematics, blas):
         kin = kinematics
-        self._gemv = np.uint64(gemv)
-        self._sizes = np.zeros(5, dtype=blas_integer)
+        self._gemv, self._sizes = blas['dgemv'], blas.sizes
         self._legs = np.array([kin.leg_links['left'], kin.leg_links['right']])
         self._axes = np.ascontiguousarray(kin.axis[self._legs])
         self._soles = np.array([kin.sole_index['left'], kin.sole_index['right']])
@@ -75,8 +74,8 @@ class CompiledLegTorques:
 
     @classmethod
     def build(cls, kinematics):
-        gemv = numpy_gemv()
-        return None if gemv is None else cls(kinematics, *gemv)
+        blas = BlasBinding.of_numpy('dgemv')
+        return None if blas is None else cls(kinematics, blas)
 
     def leg_torques(self, frames, support, support_weight, force, cop):
         """The 12 torques (N.m) of ``force`` (3,) shared from ``support`` ('left' or 'right'), at

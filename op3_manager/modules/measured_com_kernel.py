@@ -13,8 +13,8 @@ import numba
 import numpy as np
 from numba.core import types
 
-from op3_manager.native_calls import foreign_call, fused_multiply_add as fma
-from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, _gemv, numpy_blas, same_bits
+from op3_manager.native_calls import foreign_call
+from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, BlasBinding, _gemv, _product, same_bits
 
 _call_double = foreign_call(types.float64)
 
@@ -40,26 +40,15 @@ def measured_com_kernel(com_in_sole, torso_rotation, sole_pose, quaternion, use_
         tilt = np.eye(3)
         if np.sqrt(_ddot(ddot, v, v, sizes)) >= 1e-12:
             k = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+            squared = np.empty((3, 3))
+            _product(k, k, squared)
             for i in range(3):
                 for j in range(3):
-                    acc = 0.0
-                    for m in range(3):
-                        acc = fma(k[i, m], k[m, j], acc)
-                    tilt[i, j] = (tilt[i, j] + k[i, j]) + acc / (1.0 + c)
-        turned = np.empty((3, 3))          # torso_rotation @ tilt.T
-        for i in range(3):
-            for j in range(3):
-                acc = 0.0
-                for m in range(3):
-                    acc = fma(torso_rotation[i, m], tilt[j, m], acc)
-                turned[i, j] = acc
-        back = np.empty((3, 3))            # @ torso_rotation.T
-        for i in range(3):
-            for j in range(3):
-                acc = 0.0
-                for m in range(3):
-                    acc = fma(turned[i, m], torso_rotation[j, m], acc)
-                back[i, j] = acc
+                    tilt[i, j] = (tilt[i, j] + k[i, j]) + squared[i, j] / (1.0 + c)
+        turned = np.empty((3, 3))
+        _product(torso_rotation, tilt, turned, True)
+        back = np.empty((3, 3))
+        _product(turned, torso_rotation, back, True)
         _gemv(gemv, COLUMN_MAJOR, 3, 3, back.ctypes.data, 3, com_in_sole.ctypes.data, 1, com.ctypes.data, sizes)
     point = np.array([com[0], com[1], com[2], 1.0])
     out = np.empty(4)
@@ -70,17 +59,14 @@ def measured_com_kernel(com_in_sole, torso_rotation, sole_pose, quaternion, use_
 class CompiledMeasuredCom:
     """The kernel bound to this process's BLAS; ``build`` gives None where it cannot be found."""
 
-    def __init__(self, gemv, ddot, blas_integer):
-        self._gemv, self._ddot = np.uint64(gemv), np.uint64(ddot)
-        self._sizes = np.zeros(5, dtype=blas_integer)
+    def __init__(self, blas):
+        self._gemv, self._ddot, self._sizes = blas['dgemv'], blas['ddot'], blas.sizes
         self._no_quaternion = np.zeros(4)
 
     @classmethod
     def build(cls):
-        gemv, ddot = numpy_blas('dgemv'), numpy_blas('ddot')
-        if gemv is None or ddot is None or gemv[1] is not ddot[1]:
-            return None
-        return cls(gemv[0], ddot[0], gemv[1])
+        blas = BlasBinding.of_numpy('dgemv', 'ddot')
+        return None if blas is None else cls(blas)
 
     @staticmethod
     def handles(com_in_sole, torso_rotation, sole_pose):

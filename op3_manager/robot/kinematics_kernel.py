@@ -67,6 +67,28 @@ def numpy_gemv():
     return numpy_blas('dgemv')
 
 
+class BlasBinding:
+    """numpy's BLAS routines a kernel calls: their addresses (uint64, by routine name, e.g.
+    ``binding['dgemv']``) and ``sizes``, the array of the BLAS's integer type that the kernel's
+    calls fill with their integer arguments."""
+
+    def __init__(self, addresses, blas_integer):
+        self._addresses = {routine: np.uint64(address) for routine, address in addresses.items()}
+        self.sizes = np.zeros(5, dtype=blas_integer)
+
+    def __getitem__(self, routine):
+        return self._addresses[routine]
+
+    @classmethod
+    def of_numpy(cls, *routines):
+        """The binding of cblas_<routine> for each routine, or None where one cannot be found or
+        their integer widths differ."""
+        found = [numpy_blas(routine) for routine in routines]
+        if any(f is None for f in found) or len({f[1] for f in found}) != 1:
+            return None
+        return cls({routine: f[0] for routine, f in zip(routines, found)}, found[0][1])
+
+
 def scipy_gesv():
     """The address of LAPACK's dgesv that scipy.linalg.lapack's dgesv calls, or None."""
     try:
@@ -93,6 +115,18 @@ def _gemv(address, order, rows, columns, a, lda, x, incx, y, sizes):
                          0.0, y, sizes[4]))
 
 
+@numba.njit(inline='always')
+def _product(a, b, out, b_transposed=False):
+    """out = a @ b (a @ b.T with ``b_transposed``) as OpenBLAS's dgemm computes it: each element a
+    fused multiply-add chain over the inner index, from zero. 2-D arrays or views."""
+    for i in range(out.shape[0]):
+        for j in range(out.shape[1]):
+            acc = 0.0
+            for k in range(a.shape[1]):
+                acc = fma(a[i, k], b[j, k] if b_transposed else b[k, j], acc)
+            out[i, j] = acc
+
+
 @numba.njit(cache=True, nogil=True)
 def frames_kernel(q, revolute, revolute_q, k1, k2, origin, jump_links, jump_pointers, jump_starts):
     """kinematics.Kinematics._compute_frames: (n_links, 4, 4) every link's frame in the base frame."""
@@ -105,23 +139,12 @@ def frames_kernel(q, revolute, revolute_q, k1, k2, origin, jump_links, jump_poin
         for i in range(3):
             for j in range(3):
                 rot[i, j] = ((1.0 if i == j else 0.0) + s * k1[r, i, j]) + c * k2[r, i, j]
-        for i in range(3):
-            for j in range(3):
-                acc = 0.0
-                for k in range(3):
-                    acc = fma(origin[link, i, k], rot[k, j], acc)
-                rel[link, i, j] = acc
+        _product(origin[link, :3, :3], rot, rel[link, :3, :3])
     for jump in range(jump_starts.shape[0] - 1):   # a round's products all read the previous round's
         first, last = jump_starts[jump], jump_starts[jump + 1]
         products = np.empty((last - first, 4, 4))
         for t in range(first, last):
-            link, pointer = jump_links[t], jump_pointers[t]
-            for i in range(4):
-                for j in range(4):
-                    acc = 0.0
-                    for k in range(4):
-                        acc = fma(rel[pointer, i, k], rel[link, k, j], acc)
-                    products[t - first, i, j] = acc
+            _product(rel[jump_pointers[t]], rel[jump_links[t]], products[t - first])
         for t in range(first, last):
             rel[jump_links[t]] = products[t - first]
     return rel
@@ -146,12 +169,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
         for i in range(3):
             total_moment[i] = total_moment[i] + weighted[k, i]
     sub_moment = np.empty((m, 3))
-    for c in range(m):
-        for i in range(3):
-            acc = 0.0
-            for k in range(n):
-                acc = fma(distal_cols[c, k], weighted[k, i], acc)
-            sub_moment[c, i] = acc
+    _product(distal_cols, weighted, sub_moment)
     col_frames = np.empty((m, 4, 4))
     turned_axes = np.empty((m, 3))
     for c in range(m):
@@ -194,12 +212,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
     sole_from_base[0, 3], sole_from_base[1, 3], sole_from_base[2, 3] = position[0], position[1], position[2]
     jacobian = np.empty((12, m))
     for block in range(4):
-        for i in range(3):
-            for c in range(m):
-                acc = 0.0
-                for k in range(3):
-                    acc = fma(sole_from_base[i, k], jac_base[block, k, c], acc)
-                jacobian[3 * block + i, c] = acc
+        _product(sole_from_base[:3, :3], jac_base[block], jacobian[3 * block:3 * block + 3])
     com_base = np.empty(3)
     for i in range(3):
         com_base[i] = total_moment[i] / total_mass
@@ -208,12 +221,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
     for i in range(3):
         com[i] = com[i] + sole_from_base[i, 3]
     swing_pose = np.empty((4, 4))
-    for i in range(4):
-        for j in range(4):
-            acc = 0.0
-            for k in range(4):
-                acc = fma(sole_from_base[i, k], swing_sole[k, j], acc)
-            swing_pose[i, j] = acc
+    _product(sole_from_base, swing_sole, swing_pose)
     return com, sole_from_base, swing_pose, jacobian
 
 
@@ -227,12 +235,8 @@ def dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_ra
     for i in range(m):
         task_rate[i] = v_ref[i] + gains[i] * error[i]
     system = np.empty((m, m))     # J J^T + sigma I, symmetric: its rows are its columns
+    _product(jacobian, jacobian, system, True)
     for i in range(m):
-        for j in range(m):
-            acc = 0.0
-            for k in range(n):
-                acc = fma(jacobian[i, k], jacobian[j, k], acc)
-            system[i, j] = acc
         system[i, i] = system[i, i] + sigma
     solution = task_rate.copy()
     pivots = np.empty(m, dtype=np.int32)
@@ -259,10 +263,9 @@ class CompiledKinematics:
     and to this process's BLAS. ``build`` gives None where that BLAS cannot be found; kinematics.py
     checks ``matches`` before using it."""
 
-    def __init__(self, kinematics, gemv, blas_integer):
+    def __init__(self, kinematics, blas):
         kin = kinematics
-        self._gemv = np.uint64(gemv)
-        self._sizes = np.zeros(5, dtype=blas_integer)
+        self._gemv, self._sizes = blas['dgemv'], blas.sizes
         self._frames_args = (kin.revolute, kin._revolute_q, kin._k1_revolute, kin._k2_revolute, kin.origin,
                              np.concatenate([links for links, _ in kin._jumps]),
                              np.concatenate([pointers for _, pointers in kin._jumps]),
@@ -278,8 +281,8 @@ class CompiledKinematics:
 
     @classmethod
     def build(cls, kinematics):
-        gemv = numpy_gemv()
-        return None if gemv is None else cls(kinematics, *gemv)
+        blas = BlasBinding.of_numpy('dgemv')
+        return None if blas is None else cls(kinematics, blas)
 
     def frames(self, q):
         """(n_links, 4, 4) every link's frame in the base frame for joints q (rad, float64)."""
@@ -319,15 +322,14 @@ class CompiledDls:
     """The damped least-squares kernel bound to this process's BLAS and LAPACK; ``build`` gives
     None where they cannot be found, dls.py checks ``matches`` before using it."""
 
-    def __init__(self, gemv, blas_integer, gesv):
-        self._gemv, self._gesv = np.uint64(gemv), np.uint64(gesv)
-        self._sizes = np.zeros(5, dtype=blas_integer)
+    def __init__(self, blas, gesv):
+        self._gemv, self._sizes, self._gesv = blas['dgemv'], blas.sizes, np.uint64(gesv)
         self._no_rate_bound = np.zeros(0)
 
     @classmethod
     def build(cls):
-        gemv, gesv = numpy_gemv(), scipy_gesv()
-        return None if gemv is None or gesv is None else cls(gemv[0], gemv[1], gesv)
+        blas, gesv = BlasBinding.of_numpy('dgemv'), scipy_gesv()
+        return None if blas is None or gesv is None else cls(blas, gesv)
 
     def step(self, jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate):
         """(qdot, status) of dls.dls_step's usual case: jacobian (m, n); v_ref, error, gains (m,);
