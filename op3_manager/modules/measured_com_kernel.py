@@ -14,7 +14,7 @@ import numpy as np
 from numba.core import types
 
 from op3_manager.native_calls import foreign_call
-from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, BlasBinding, _gemv, _product, same_bits
+from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, BlasBinding, call_gemv, fma_product, same_bits
 
 _call_double = foreign_call(types.float64)
 
@@ -41,18 +41,18 @@ def measured_com_kernel(com_in_sole, torso_rotation, sole_pose, quaternion, use_
         if np.sqrt(_ddot(ddot, v, v, sizes)) >= 1e-12:
             k = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
             squared = np.empty((3, 3))
-            _product(k, k, squared)
+            fma_product(k, k, squared)
             for i in range(3):
                 for j in range(3):
                     tilt[i, j] = (tilt[i, j] + k[i, j]) + squared[i, j] / (1.0 + c)
         turned = np.empty((3, 3))
-        _product(torso_rotation, tilt, turned, True)
+        fma_product(torso_rotation, tilt, turned, True)
         back = np.empty((3, 3))
-        _product(turned, torso_rotation, back, True)
-        _gemv(gemv, COLUMN_MAJOR, 3, 3, back.ctypes.data, 3, com_in_sole.ctypes.data, 1, com.ctypes.data, sizes)
+        fma_product(turned, torso_rotation, back, True)
+        call_gemv(gemv, COLUMN_MAJOR, 3, 3, back.ctypes.data, 3, com_in_sole.ctypes.data, 1, com.ctypes.data, sizes)
     point = np.array([com[0], com[1], com[2], 1.0])
     out = np.empty(4)
-    _gemv(gemv, COLUMN_MAJOR, 4, 4, sole_pose.ctypes.data, 4, point.ctypes.data, 1, out.ctypes.data, sizes)
+    call_gemv(gemv, COLUMN_MAJOR, 4, 4, sole_pose.ctypes.data, 4, point.ctypes.data, 1, out.ctypes.data, sizes)
     return out[:3].copy()
 
 
@@ -60,7 +60,7 @@ class CompiledMeasuredCom:
     """The kernel bound to this process's BLAS; ``build`` gives None where it cannot be found."""
 
     def __init__(self, blas):
-        self._gemv, self._ddot, self._sizes = blas['dgemv'], blas['ddot'], blas.sizes
+        self.call_gemv, self._ddot, self._sizes = blas['dgemv'], blas['ddot'], blas.sizes
         self._no_quaternion = np.zeros(4)
 
     @classmethod
@@ -79,7 +79,7 @@ class CompiledMeasuredCom:
     def measured_com(self, com_in_sole, torso_rotation, sole_pose, imu_quaternion):
         quaternion = self._no_quaternion if imu_quaternion is None else np.asarray(imu_quaternion, dtype=float)
         return measured_com_kernel(com_in_sole, torso_rotation, sole_pose, quaternion, imu_quaternion is not None,
-                                   self._gemv, self._ddot, self._sizes)
+                                   self.call_gemv, self._ddot, self._sizes)
 
     def matches(self, numpy_measured_com, samples=16):
         """Whether the kernel gives numpy_measured_com's (state_estimation's numpy) CoM to the bit,

@@ -62,11 +62,6 @@ def numpy_blas(routine):
     return None
 
 
-def numpy_gemv():
-    """numpy_blas('dgemv'): the matrix-vector product numpy's matmul calls."""
-    return numpy_blas('dgemv')
-
-
 class BlasBinding:
     """numpy's BLAS routines a kernel calls: their addresses (uint64, by routine name, e.g.
     ``binding['dgemv']``) and ``sizes``, the array of the BLAS's integer type that the kernel's
@@ -106,7 +101,7 @@ def scipy_gesv():
 
 
 @numba.njit(inline='always')
-def _gemv(address, order, rows, columns, a, lda, x, incx, y, sizes):
+def call_gemv(address, order, rows, columns, a, lda, x, incx, y, sizes):
     """y = A^T x through cblas_dgemv(order, CblasTrans, ...), alpha 1 and beta 0, as numpy's
     matmul calls it; ``sizes`` is an array of the BLAS's integer type, its entries the integer
     arguments (0: rows, 1: columns, 2: lda, 3: incx, 4: incy) are written here."""
@@ -116,7 +111,7 @@ def _gemv(address, order, rows, columns, a, lda, x, incx, y, sizes):
 
 
 @numba.njit(inline='always')
-def _product(a, b, out, b_transposed=False):
+def fma_product(a, b, out, b_transposed=False):
     """out = a @ b (a @ b.T with ``b_transposed``) as OpenBLAS's dgemm computes it: each element a
     fused multiply-add chain over the inner index, from zero. 2-D arrays or views."""
     for i in range(out.shape[0]):
@@ -139,12 +134,12 @@ def frames_kernel(q, revolute, revolute_q, k1, k2, origin, jump_links, jump_poin
         for i in range(3):
             for j in range(3):
                 rot[i, j] = ((1.0 if i == j else 0.0) + s * k1[r, i, j]) + c * k2[r, i, j]
-        _product(origin[link, :3, :3], rot, rel[link, :3, :3])
+        fma_product(origin[link, :3, :3], rot, rel[link, :3, :3])
     for jump in range(jump_starts.shape[0] - 1):   # a round's products all read the previous round's
         first, last = jump_starts[jump], jump_starts[jump + 1]
         products = np.empty((last - first, 4, 4))
         for t in range(first, last):
-            _product(rel[jump_pointers[t]], rel[jump_links[t]], products[t - first])
+            fma_product(rel[jump_pointers[t]], rel[jump_links[t]], products[t - first])
         for t in range(first, last):
             rel[jump_links[t]] = products[t - first]
     return rel
@@ -158,7 +153,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
     n, m = frames.shape[0], cols.shape[0]
     link_coms = np.empty((n, 3))
     for k in range(n):    # frames[k, :3, :] @ cog[k]
-        _gemv(gemv, COLUMN_MAJOR, 4, 3, frames[k].ctypes.data, 4, cog[k].ctypes.data, 1, link_coms[k].ctypes.data,
+        call_gemv(gemv, COLUMN_MAJOR, 4, 3, frames[k].ctypes.data, 4, cog[k].ctypes.data, 1, link_coms[k].ctypes.data,
               sizes)
     weighted = np.empty((n, 3))
     for k in range(n):
@@ -169,12 +164,12 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
         for i in range(3):
             total_moment[i] = total_moment[i] + weighted[k, i]
     sub_moment = np.empty((m, 3))
-    _product(distal_cols, weighted, sub_moment)
+    fma_product(distal_cols, weighted, sub_moment)
     col_frames = np.empty((m, 4, 4))
     turned_axes = np.empty((m, 3))
     for c in range(m):
         col_frames[c] = frames[cols[c]]
-        _gemv(gemv, COLUMN_MAJOR, 3, 3, col_frames[c].ctypes.data, 4, axis_cols[c].ctypes.data, 1,
+        call_gemv(gemv, COLUMN_MAJOR, 3, 3, col_frames[c].ctypes.data, 4, axis_cols[c].ctypes.data, 1,
               turned_axes[c].ctypes.data, sizes)
     swing_sole = frames[swing_index]
     jac_base = np.empty((4, 3, m))
@@ -207,21 +202,21 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
             sole_from_base[i, j] = support_pose[j, i]
             negated[j, i] = -support_pose[j, i]
     position = np.empty(3)
-    _gemv(gemv, ROW_MAJOR, 3, 3, negated.ctypes.data, 3, support_pose[:, 3].ctypes.data, 4, position.ctypes.data,
+    call_gemv(gemv, ROW_MAJOR, 3, 3, negated.ctypes.data, 3, support_pose[:, 3].ctypes.data, 4, position.ctypes.data,
           sizes)
     sole_from_base[0, 3], sole_from_base[1, 3], sole_from_base[2, 3] = position[0], position[1], position[2]
     jacobian = np.empty((12, m))
     for block in range(4):
-        _product(sole_from_base[:3, :3], jac_base[block], jacobian[3 * block:3 * block + 3])
+        fma_product(sole_from_base[:3, :3], jac_base[block], jacobian[3 * block:3 * block + 3])
     com_base = np.empty(3)
     for i in range(3):
         com_base[i] = total_moment[i] / total_mass
     com = np.empty(3)
-    _gemv(gemv, COLUMN_MAJOR, 3, 3, sole_from_base.ctypes.data, 4, com_base.ctypes.data, 1, com.ctypes.data, sizes)
+    call_gemv(gemv, COLUMN_MAJOR, 3, 3, sole_from_base.ctypes.data, 4, com_base.ctypes.data, 1, com.ctypes.data, sizes)
     for i in range(3):
         com[i] = com[i] + sole_from_base[i, 3]
     swing_pose = np.empty((4, 4))
-    _product(sole_from_base, swing_sole, swing_pose)
+    fma_product(sole_from_base, swing_sole, swing_pose)
     return com, sole_from_base, swing_pose, jacobian
 
 
@@ -235,7 +230,7 @@ def dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_ra
     for i in range(m):
         task_rate[i] = v_ref[i] + gains[i] * error[i]
     system = np.empty((m, m))     # J J^T + sigma I, symmetric: its rows are its columns
-    _product(jacobian, jacobian, system, True)
+    fma_product(jacobian, jacobian, system, True)
     for i in range(m):
         system[i, i] = system[i, i] + sigma
     solution = task_rate.copy()
@@ -246,7 +241,7 @@ def dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_ra
     qdot = np.empty(n)
     if info[0] != 0:
         return qdot, SINGULAR
-    _gemv(gemv, ROW_MAJOR, m, n, jacobian.ctypes.data, n, solution.ctypes.data, 1, qdot.ctypes.data, sizes)
+    call_gemv(gemv, ROW_MAJOR, m, n, jacobian.ctypes.data, n, solution.ctypes.data, 1, qdot.ctypes.data, sizes)
     for j in range(n):
         q_next = q[j] + dt * qdot[j]
         if not (q_next <= upper[j] and q_next >= lower[j]):
@@ -265,7 +260,7 @@ class CompiledKinematics:
 
     def __init__(self, kinematics, blas):
         kin = kinematics
-        self._gemv, self._sizes = blas['dgemv'], blas.sizes
+        self.call_gemv, self._sizes = blas['dgemv'], blas.sizes
         self._frames_args = (kin.revolute, kin._revolute_q, kin._k1_revolute, kin._k2_revolute, kin.origin,
                              np.concatenate([links for links, _ in kin._jumps]),
                              np.concatenate([pointers for _, pointers in kin._jumps]),
@@ -292,7 +287,7 @@ class CompiledKinematics:
         """(com, sole_from_base, swing_pose, jacobian) in the ``support`` sole's frame."""
         is_support, moving_mass, axis_sign, support_index, swing_index = self._per_support[support]
         return support_task_kernel(frames, *self._task_args, is_support, moving_mass, axis_sign, support_index,
-                                   swing_index, self._gemv, self._sizes)
+                                   swing_index, self.call_gemv, self._sizes)
 
     def matches(self, kinematics, numpy_frames, numpy_task, samples=8):
         """Whether the kernels give numpy's results to the bit here, on ``samples`` joint vectors
@@ -323,7 +318,7 @@ class CompiledDls:
     None where they cannot be found, dls.py checks ``matches`` before using it."""
 
     def __init__(self, blas, gesv):
-        self._gemv, self._sizes, self._gesv = blas['dgemv'], blas.sizes, np.uint64(gesv)
+        self.call_gemv, self._sizes, self._gesv = blas['dgemv'], blas.sizes, np.uint64(gesv)
         self._no_rate_bound = np.zeros(0)
 
     @classmethod
@@ -335,7 +330,7 @@ class CompiledDls:
         """(qdot, status) of dls.dls_step's usual case: jacobian (m, n); v_ref, error, gains (m,);
         q, lower, upper (n,); max_rate (n,) or None; all float64."""
         rates = self._no_rate_bound if max_rate is None else max_rate
-        return dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, rates, self._gemv, self._sizes,
+        return dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, rates, self.call_gemv, self._sizes,
                           self._gesv)
 
     def matches(self, numpy_step, samples=8):

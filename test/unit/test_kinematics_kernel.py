@@ -9,7 +9,7 @@ import pytest
 
 from op3_manager.robot import dls
 from op3_manager.robot.kinematics import Kinematics
-from op3_manager.robot.kinematics_kernel import numpy_gemv, same_bits
+from op3_manager.robot.kinematics_kernel import numpy_blas, same_bits
 
 TASK_FIELDS = ('com', 'torso_rotation', 'torso_position', 'swing_pose', 'jacobian', 'support_pose_in_base')
 
@@ -28,7 +28,7 @@ def test_the_kernels_are_used_where_numpy_runs_on_openblas_on_a_cpu_with_fma(kin
     """Where numpy's products run on OpenBLAS's FMA kernels (this project's machines), the kernels
     match them and are used; numpy's path is kept for the rest and on request."""
     assert numpy_kin.compiled is None
-    gemv = numpy_gemv()
+    gemv = numpy_blas('dgemv')
     if gemv is not None and _fma_cpu() and 'openblas' in np.__config__.CONFIG['Build Dependencies']['blas']['name']:
         assert kin.compiled is not None
         assert dls.compiled_kernel() is not None
