@@ -9,6 +9,7 @@ import threading
 
 import actionlib
 import rospy
+from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped
 
 from op3_manager.msg import WalkToAction, WalkToGoal
@@ -39,6 +40,24 @@ def wait_for_server(client, seconds):
     return connected.wait(seconds)
 
 
+GOAL_STATES = {value: name for name, value in vars(GoalStatus).items() if name.isupper() and isinstance(value, int)}
+
+
+def wait_for_result(client, seconds):
+    """True once the goal is done, within ``seconds`` of wall-clock time (0: no bound; actionlib's
+    own timeout is in ROS time, as for the server)."""
+    if seconds <= 0.0:
+        client.wait_for_result()
+        return True
+    done = threading.Event()
+
+    def wait():
+        if client.wait_for_result():
+            done.set()
+    threading.Thread(target=wait, daemon=True).start()
+    return done.wait(seconds)
+
+
 def main(argv=None):
     argv = rospy.myargv(sys.argv if argv is None else argv)[1:]
     parser = argparse.ArgumentParser(prog='walk_to', description='Walk the OP3 to a pose (WalkTo action).')
@@ -49,6 +68,9 @@ def main(argv=None):
     parser.add_argument('--sit', action='store_true', help='sit down at the end')
     parser.add_argument('--action', default='/op3/walk_to', help='the action server (default /op3/walk_to)')
     parser.add_argument('--timeout', type=float, default=30.0, help='s of wall-clock time to wait for the server')
+    parser.add_argument('--result-timeout', type=float, default=0.0,
+                        help='s of wall-clock time to wait for the result, then cancel and say where the goal '
+                             'stood (0: wait as long as the walk takes)')
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:
@@ -64,7 +86,13 @@ def main(argv=None):
                                                                          fb.distance_left))
     client.send_goal(goal_message(args.x, args.y, args.yaw_deg, args.relative, args.sit), feedback_cb=feedback)
     try:
-        client.wait_for_result()
+        if not wait_for_result(client, args.result_timeout):
+            print('walk_to: no result after %.0f s; the goal is %s (%s); cancelling it'
+                  % (args.result_timeout, GOAL_STATES.get(client.get_state(), client.get_state()),
+                     client.get_goal_status_text() or 'no status text'))
+            client.cancel_goal()
+            wait_for_result(client, 10.0)   # the cancel delivered and answered before the process ends
+            return 1
     except (KeyboardInterrupt, rospy.ROSInterruptException):
         client.cancel_goal()
         client.wait_for_result(rospy.Duration(10.0))

@@ -298,7 +298,10 @@ class NavigationSequence(NavigationBase):
     def test_a_three_walk_to_processes_in_a_row(self):
         for k in range(3):
             start, _ = stance(self.soles.last())
-            run = subprocess.run(['rosrun', 'op3_manager', 'walk_to', '0.08', '0', '0', '--relative'],
+            # walk_to's own bound on the result, under the test's: a goal that goes missing is then
+            # reported with where it stood (once, on a fresh Debian root, a walk_to never returned)
+            run = subprocess.run(['rosrun', 'op3_manager', 'walk_to', '0.08', '0', '0', '--relative',
+                                  '--result-timeout', '%.0f' % (0.75 * self.timeout)],
                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=self.timeout)
             print('walk_to %d: exit %d, %s' % (k + 1, run.returncode, run.stdout.strip().splitlines()[-1:]))
             self.assertEqual(run.returncode, 0, run.stdout)
