@@ -27,35 +27,34 @@ def goal_message(x, y, yaw_deg, relative, sit):
     return goal
 
 
-def wait_for_server(client, seconds):
-    """True once the client sees its server, within ``seconds`` of wall-clock time. actionlib's own
-    timeout is in ROS time: on simulated time that runs faster than the wall, or has not
-    started, it is not what a person waiting at a terminal means."""
-    connected = threading.Event()
-
-    def wait():
-        if client.wait_for_server():
-            connected.set()
-    threading.Thread(target=wait, daemon=True).start()
-    return connected.wait(seconds)
-
-
 GOAL_STATES = {value: name for name, value in vars(GoalStatus).items() if name.isupper() and isinstance(value, int)}
 
 
-def wait_for_result(client, seconds):
-    """True once the goal is done, within ``seconds`` of wall-clock time (0: no bound; actionlib's
-    own timeout is in ROS time, as for the server)."""
-    if seconds <= 0.0:
-        client.wait_for_result()
-        return True
+def within_wall_seconds(wait, seconds):
+    """True once ``wait()`` (a blocking call that returns True when what it waits for came) has
+    returned True within ``seconds`` of wall-clock time. actionlib's own timeouts are in ROS time:
+    on simulated time that runs faster than the wall, or has not started, they are not what a
+    person waiting at a terminal means."""
     done = threading.Event()
 
-    def wait():
-        if client.wait_for_result():
+    def run():
+        if wait():
             done.set()
-    threading.Thread(target=wait, daemon=True).start()
+    threading.Thread(target=run, daemon=True).start()
     return done.wait(seconds)
+
+
+def wait_for_server(client, seconds):
+    """True once the client sees its server, within ``seconds`` of wall-clock time."""
+    return within_wall_seconds(client.wait_for_server, seconds)
+
+
+def wait_for_result(client, seconds):
+    """True once the goal is done, within ``seconds`` of wall-clock time (0: no bound)."""
+    if seconds <= 0.0:
+        client.wait_for_result()     # until done, or ROS shuts down (then get_result says so)
+        return True
+    return within_wall_seconds(client.wait_for_result, seconds)
 
 
 def main(argv=None):
