@@ -35,13 +35,13 @@ def leg_torques_kernel(frames, legs, axes, soles, support, support_weight, force
                 for c in range(3):
                     rotation[r, c] = frames[link, r, c]
             call_gemv(gemv, COLUMN_MAJOR, 3, 3, rotation.ctypes.data, 3, axes[side, j].ctypes.data, 1,
-                  turned[j].ctypes.data, sizes)
+                      turned[j].ctypes.data, sizes)
         sole = soles[side]
         point = np.array([frames[sole, 0, 3], frames[sole, 1, 3], frames[sole, 2, 3]])
         if use_cop and turn == 0 and share >= 1.0 - 1e-6:
             at_cop = np.empty(3)        # sole[:3, :3] @ cop (a view: rows 4 apart)
             call_gemv(gemv, COLUMN_MAJOR, 3, 3, frames[sole].ctypes.data, 4, cop.ctypes.data, 1, at_cop.ctypes.data,
-                  sizes)
+                      sizes)
             point = np.array([point[0] + at_cop[0], point[1] + at_cop[1], point[2] + at_cop[2]])
         moment_arms = np.empty((6, 3))  # -(axis x lever)
         for j in range(6):
@@ -54,7 +54,7 @@ def leg_torques_kernel(frames, legs, axes, soles, support, support_weight, force
         pushed = np.array([share * force[0], share * force[1], share * force[2]])
         side_torque = np.empty(6)
         call_gemv(gemv, COLUMN_MAJOR, 3, 6, moment_arms.ctypes.data, 3, pushed.ctypes.data, 1, side_torque.ctypes.data,
-              sizes)
+                  sizes)
         for j in range(6):
             torque[6 * side + j] = side_torque[j]
     return torque
@@ -66,7 +66,7 @@ class CompiledLegTorques:
 
     def __init__(self, kinematics, blas):
         kin = kinematics
-        self.call_gemv, self._sizes = blas['dgemv'], blas.sizes
+        self._gemv, self._sizes = blas['dgemv'], blas.sizes
         self._legs = np.array([kin.leg_links['left'], kin.leg_links['right']])
         self._axes = np.ascontiguousarray(kin.axis[self._legs])
         self._soles = np.array([kin.sole_index['left'], kin.sole_index['right']])
@@ -84,7 +84,7 @@ class CompiledLegTorques:
         cop = self._no_cop if cop is None else np.ascontiguousarray(cop, dtype=float)
         return leg_torques_kernel(frames, self._legs, self._axes, self._soles, 0 if support == 'left' else 1,
                                   float(support_weight), np.ascontiguousarray(force, dtype=float), cop, use_cop,
-                                  self.call_gemv, self._sizes)
+                                  self._gemv, self._sizes)
 
     def matches(self, kinematics, numpy_leg_torques, samples=12):
         """Whether the kernel gives numpy_leg_torques' (kinematic_control's numpy) torques to the

@@ -13,6 +13,7 @@ import numba
 import numpy as np
 from numba.core import types
 
+from op3_manager.modules.torso_levelling import axis_angle_matrix
 from op3_manager.native_calls import foreign_call
 from op3_manager.robot.kinematics_kernel import COLUMN_MAJOR, BlasBinding, call_gemv, fma_product, same_bits
 
@@ -60,7 +61,7 @@ class CompiledMeasuredCom:
     """The kernel bound to this process's BLAS; ``build`` gives None where it cannot be found."""
 
     def __init__(self, blas):
-        self.call_gemv, self._ddot, self._sizes = blas['dgemv'], blas['ddot'], blas.sizes
+        self._gemv, self._ddot, self._sizes = blas['dgemv'], blas['ddot'], blas.sizes
         self._no_quaternion = np.zeros(4)
 
     @classmethod
@@ -79,7 +80,7 @@ class CompiledMeasuredCom:
     def measured_com(self, com_in_sole, torso_rotation, sole_pose, imu_quaternion):
         quaternion = self._no_quaternion if imu_quaternion is None else np.asarray(imu_quaternion, dtype=float)
         return measured_com_kernel(com_in_sole, torso_rotation, sole_pose, quaternion, imu_quaternion is not None,
-                                   self.call_gemv, self._ddot, self._sizes)
+                                   self._gemv, self._ddot, self._sizes)
 
     def matches(self, numpy_measured_com, samples=16):
         """Whether the kernel gives numpy_measured_com's (state_estimation's numpy) CoM to the bit,
@@ -105,10 +106,8 @@ class CompiledMeasuredCom:
         return True
 
 
+
 def _random_rotation(rng, scale):
-    """A rotation of a random axis by an angle of about ``scale`` rad (Rodrigues)."""
+    """A rotation of a random axis by an angle of about ``scale`` rad."""
     axis = rng.normal(0.0, 1.0, 3)
-    axis /= np.linalg.norm(axis)
-    angle = rng.normal(0.0, scale)
-    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+    return axis_angle_matrix(axis / np.linalg.norm(axis), rng.normal(0.0, scale))

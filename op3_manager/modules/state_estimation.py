@@ -11,6 +11,7 @@ measurement turns into a runaway; the bias, a low-pass of (measured - predicted)
 constant ``bias_time_constant``, absorbs it while a push (a change faster than the bias) shows.
 Frames: odom (x, y); units: m, m/s, s.
 """
+import functools
 import math
 
 import numpy as np
@@ -29,9 +30,6 @@ def rotation_between(a, b):
     return np.eye(3) + k + k @ k / (1.0 + c)
 
 
-_compiled = []   # [CompiledMeasuredCom or None], decided at the first call
-
-
 def measured_com(support_com, sole_pose, imu_quaternion=None):
     """The CoM in odom (3-vector) from the measured joints' (CoM, torso rotation) in the sole's
     frame (robot/kinematics.support_com), the sole's 4x4 odom pose and the IMU's (x, y, z, w)
@@ -44,13 +42,13 @@ def measured_com(support_com, sole_pose, imu_quaternion=None):
     return numpy_measured_com(support_com, sole_pose, imu_quaternion)
 
 
+@functools.lru_cache(maxsize=None)
 def compiled_measured_com():
     """The compiled measured_com, or None where it cannot be had or does not match numpy here;
-    built and checked at the first call (the walking module makes it when it is built)."""
-    if not _compiled:
-        kernel = CompiledMeasuredCom.build()
-        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_measured_com) else None)
-    return _compiled[0]
+    built and checked once a process, at the first call (the walking module makes it when it is
+    built)."""
+    kernel = CompiledMeasuredCom.build()
+    return kernel if kernel is not None and kernel.matches(numpy_measured_com) else None
 
 
 def numpy_measured_com(support_com, sole_pose, imu_quaternion=None):

@@ -4,12 +4,12 @@ qdot = J^T (J J^T + sigma I)^-1 (v_ref + K e), with joints that would leave thei
 within one step frozen at the limit and the task re-solved with the remaining joints.
 Units: rad, rad/s, s; J maps joint rates to task rates in whatever frame the caller uses.
 """
+import functools
+
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
 from op3_manager.robot.kinematics_kernel import SOLVED, CompiledDls
-
-_compiled = []   # [CompiledDls or None], decided at the first step: the kernel where it matches numpy here
 
 
 def damped_pseudo_inverse_solve(jacobian, task_rate, sigma):
@@ -46,12 +46,12 @@ def dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate
     return numpy_dls_step(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, max_rate, max_passes)
 
 
+@functools.lru_cache(maxsize=None)
 def compiled_kernel():
-    """The compiled DLS step, or None where it cannot be had or does not match numpy here."""
-    if not _compiled:
-        kernel = CompiledDls.build()
-        _compiled.append(kernel if kernel is not None and kernel.matches(numpy_dls_step) else None)
-    return _compiled[0]
+    """The compiled DLS step, or None where it cannot be had or does not match numpy here; built
+    and checked once a process, at the first call."""
+    kernel = CompiledDls.build()
+    return kernel if kernel is not None and kernel.matches(numpy_dls_step) else None
 
 
 def _float_vector(value, size):

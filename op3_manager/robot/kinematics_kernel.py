@@ -21,6 +21,7 @@ Frames and units as kinematics.py: the base frame (body_link), the support sole'
 task; metres, radians, kilograms; joints in RobotModel.joint_names order.
 """
 import ctypes
+import functools
 import os
 
 import numba
@@ -42,9 +43,11 @@ BLAS_SYMBOLS = (('scipy_cblas_%s64_', np.int64), ('cblas_%s64_', np.int64), ('sc
 SOLVED, LIMIT_IN_REACH, SINGULAR = 0, 1, 2
 
 
+@functools.lru_cache(maxsize=None)
 def numpy_blas(routine):
     """(address, integer type) of cblas_<routine> (e.g. 'dgemv') in a BLAS library this process
-    has loaded, numpy's own first (the libraries shipped in the directory beside numpy's), or None."""
+    has loaded, numpy's own first (the libraries shipped in the directory beside numpy's), or None.
+    Looked up once a process (the process's memory map read, each library opened)."""
     try:
         with open('/proc/self/maps') as maps:
             paths = {line.split()[-1] for line in maps if '.so' in line and 'blas' in line.lower()}
@@ -154,7 +157,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
     link_coms = np.empty((n, 3))
     for k in range(n):    # frames[k, :3, :] @ cog[k]
         call_gemv(gemv, COLUMN_MAJOR, 4, 3, frames[k].ctypes.data, 4, cog[k].ctypes.data, 1, link_coms[k].ctypes.data,
-              sizes)
+                  sizes)
     weighted = np.empty((n, 3))
     for k in range(n):
         for i in range(3):
@@ -170,7 +173,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
     for c in range(m):
         col_frames[c] = frames[cols[c]]
         call_gemv(gemv, COLUMN_MAJOR, 3, 3, col_frames[c].ctypes.data, 4, axis_cols[c].ctypes.data, 1,
-              turned_axes[c].ctypes.data, sizes)
+                  turned_axes[c].ctypes.data, sizes)
     swing_sole = frames[swing_index]
     jac_base = np.empty((4, 3, m))
     for c in range(m):
@@ -203,7 +206,7 @@ def support_task_kernel(frames, cog, mass, total_mass, distal_cols, axis_cols, c
             negated[j, i] = -support_pose[j, i]
     position = np.empty(3)
     call_gemv(gemv, ROW_MAJOR, 3, 3, negated.ctypes.data, 3, support_pose[:, 3].ctypes.data, 4, position.ctypes.data,
-          sizes)
+              sizes)
     sole_from_base[0, 3], sole_from_base[1, 3], sole_from_base[2, 3] = position[0], position[1], position[2]
     jacobian = np.empty((12, m))
     for block in range(4):
@@ -260,7 +263,7 @@ class CompiledKinematics:
 
     def __init__(self, kinematics, blas):
         kin = kinematics
-        self.call_gemv, self._sizes = blas['dgemv'], blas.sizes
+        self._gemv, self._sizes = blas['dgemv'], blas.sizes
         self._frames_args = (kin.revolute, kin._revolute_q, kin._k1_revolute, kin._k2_revolute, kin.origin,
                              np.concatenate([links for links, _ in kin._jumps]),
                              np.concatenate([pointers for _, pointers in kin._jumps]),
@@ -287,7 +290,7 @@ class CompiledKinematics:
         """(com, sole_from_base, swing_pose, jacobian) in the ``support`` sole's frame."""
         is_support, moving_mass, axis_sign, support_index, swing_index = self._per_support[support]
         return support_task_kernel(frames, *self._task_args, is_support, moving_mass, axis_sign, support_index,
-                                   swing_index, self.call_gemv, self._sizes)
+                                   swing_index, self._gemv, self._sizes)
 
     def matches(self, kinematics, numpy_frames, numpy_task, samples=8):
         """Whether the kernels give numpy's results to the bit here, on ``samples`` joint vectors
@@ -318,7 +321,7 @@ class CompiledDls:
     None where they cannot be found, dls.py checks ``matches`` before using it."""
 
     def __init__(self, blas, gesv):
-        self.call_gemv, self._sizes, self._gesv = blas['dgemv'], blas.sizes, np.uint64(gesv)
+        self._gemv, self._sizes, self._gesv = blas['dgemv'], blas.sizes, np.uint64(gesv)
         self._no_rate_bound = np.zeros(0)
 
     @classmethod
@@ -330,7 +333,7 @@ class CompiledDls:
         """(qdot, status) of dls.dls_step's usual case: jacobian (m, n); v_ref, error, gains (m,);
         q, lower, upper (n,); max_rate (n,) or None; all float64."""
         rates = self._no_rate_bound if max_rate is None else max_rate
-        return dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, rates, self.call_gemv, self._sizes,
+        return dls_kernel(jacobian, v_ref, error, gains, q, lower, upper, dt, sigma, rates, self._gemv, self._sizes,
                           self._gesv)
 
     def matches(self, numpy_step, samples=8):

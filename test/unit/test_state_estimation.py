@@ -63,7 +63,7 @@ def test_the_compiled_measured_com_equals_numpys_to_the_bit(model, kin):
     from op3_manager.modules.measured_com_kernel import CompiledMeasuredCom
     from op3_manager.robot.kinematics_kernel import same_bits
     measured_com(kin.support_com(model.init_pose(), 'left'), np.eye(4), (0.0, 0.0, 0.0, 1.0))
-    kernel = state_estimation._compiled[0]
+    kernel = state_estimation.compiled_measured_com()
     if kin.compiled is not None:      # the same BLAS that the kinematics' kernels match
         assert kernel is not None
     rng = np.random.default_rng(31)
