@@ -104,19 +104,36 @@ def firmware_period(params, state, constants, position, velocity, tanh_velocity,
     return at_limit_count
 
 
-@numba.njit('void(float64[::1], float64[::1], float64[:, ::1], float64[::1], int64[:, ::1], int64[:, ::1])',
-            cache=True, nogil=True)
-def present_items(position, velocity, state, constants, bounds, present):
+@numba.njit('void(float64[::1], float64[::1], float64[:, ::1], float64[::1], int64[:, ::1], int32[:], int32[:], '
+            'int16[:], int16[:])', cache=True, nogil=True)
+def present_items(position, velocity, state, constants, bounds, present_position, present_velocity, present_current,
+                  present_pwm):
     """The present_* items the firmware writes (servo.py's PRESENT_ITEMS: position in ticks,
     velocity in 0.229 rpm, current in 2.69 mA, PWM) from the joints' positions (rad), speeds
-    (rad/s) and the state's torque and PWM, into ``present`` (items, servos): truncated toward
-    zero as the firmware converts, then clipped to each item's (minimum, maximum), ``bounds``'
-    rows 0 and 1."""
+    (rad/s) and the state's torque and PWM, into the control tables' columns of them:
+    truncated toward zero as the firmware converts, then clipped to each item's (minimum,
+    maximum), ``bounds``' rows 0 and 1."""
     ticks_per_rad, zero_tick = constants[TICKS_PER_RAD], constants[ZERO_TICK]
     tau_stall, i_stall, current_unit = constants[TAU_STALL], constants[I_STALL], constants[CURRENT_UNIT]
     velocity_unit = constants[RAD_S_PER_VELOCITY_UNIT]
     for i in range(position.shape[0]):
         values = (np.rint(position[i] * ticks_per_rad) + zero_tick, velocity[i] / velocity_unit,
                   state[TORQUE, i] / tau_stall * i_stall / current_unit, state[PWM, i])
-        for row in range(4):
-            present[row, i] = min(max(np.int64(values[row]), bounds[0, row]), bounds[1, row])
+        present_position[i] = min(max(np.int64(values[0]), bounds[0, 0]), bounds[1, 0])
+        present_velocity[i] = min(max(np.int64(values[1]), bounds[0, 1]), bounds[1, 1])
+        present_current[i] = min(max(np.int64(values[2]), bounds[0, 2]), bounds[1, 2])
+        present_pwm[i] = min(max(np.int64(values[3]), bounds[0, 3]), bounds[1, 3])
+
+
+@numba.njit(cache=True, nogil=True)
+def write_goals(raw, column, cached, lower, upper, goal, goal_less_zero, zero_tick):
+    """A goal_position sync write to every servo, as servo.py's refresh_item takes it: the raw
+    ticks into the control tables' column, the firmware's cache of them (float), the goals
+    clamped to the position limits (``lower``, ``upper``, ticks) and their offset from
+    ``zero_tick``, with numpy's operations element by element."""
+    for i in range(raw.shape[0]):
+        column[i] = raw[i]
+        value = np.float64(column[i])
+        cached[i] = value
+        goal[i] = _minimum(_maximum(value, lower[i]), upper[i])
+        goal_less_zero[i] = goal[i] - zero_tick

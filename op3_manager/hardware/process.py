@@ -22,7 +22,7 @@ from multiprocessing.reduction import ForkingPickler
 import numpy as np
 
 from op3_manager.hardware.bus import BulkRead, BusStats
-from op3_manager.hardware.ground_truth import GroundTruth, pack_truth_sample, unpack_truth_sample
+from op3_manager.hardware.ground_truth import GroundTruth, unpack_truth_sample
 from op3_manager.hardware.interface import HardwareInterface, SimulatedWorld
 from op3_manager.hardware.control_table import ControlTable, ControlTableLayout
 from op3_manager.hardware.device import load_device
@@ -55,11 +55,11 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         imu = world.imu()
         return {'read': (read.rows, read.lost, read.errors), 'write_errors': errors, 'stats': vars(bus.stats).copy(),
                 'imu': tuple(imu[key].tolist() for key in IMU_KEYS),   # lists pickle faster than arrays
-                'truth': world.truth_sample(),   # packed when sent; a GroundTruth when there is time (below)
+                'truth': world.packed_truth_sample(),   # a GroundTruth instead when there is time (below)
                 'physics': world.cycle_physics_seconds}
 
     def message(out):
-        return ForkingPickler.dumps(('cycle', dict(out, truth=pack_truth_sample(out['truth']))))
+        return ForkingPickler.dumps(('cycle', out))
 
     def simulate(period):
         """One cycle and its reply, with the seconds this process spent on them."""
@@ -77,11 +77,11 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         and the manager makes the GroundTruth (ProcessWorld.ground_truth): the same values either
         way. The last wait decides, not a poll of the pipe: a poll costs 20 us here, once the
         simulation has evicted it from the caches."""
-        out['truth'] = world.truth_model.truth(out['truth'])
+        out['truth'] = world.truth_model.truth(unpack_truth_sample(out['truth']))
         return ForkingPickler.dumps(('cycle', out))
 
     ready = reply()
-    conn.send(('ready', dict(ready, truth=pack_truth_sample(ready['truth']), truth_model=world.truth_model,
+    conn.send(('ready', dict(ready, truth_model=world.truth_model,
                              read_layout=(tuple(bus.names), tuple(bus.read_items)))))
     ahead = None  # the reply of the cycle simulated before its request arrived
     ahead_message = None  # and its message, if it was made before the request came

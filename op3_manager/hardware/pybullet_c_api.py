@@ -133,9 +133,11 @@ FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3Su
              ('pybullet', 'b3InitRequestContactPointInformation'), ('pybullet', 'b3SetContactFilterBodyA'),
              ('pybullet', 'b3SetContactFilterBodyB'), ('pybullet', 'b3GetContactPointInformation'),
              ('libc', 'memcpy'), ('libc', 'clock_gettime'),
-             ('pybullet', 'b3RequestActualStateCommandComputeForwardKinematics'), ('pybullet', 'b3GetLinkState'))
+             ('pybullet', 'b3RequestActualStateCommandComputeForwardKinematics'), ('pybullet', 'b3GetLinkState'),
+             ('pybullet', 'b3RequestActualStateCommandComputeLinkVelocity'))
 (STATE_INIT, SUBMIT, STATUS_TYPE, TORQUE_INIT, SET_TORQUE, STEP_INIT, CONTACT_INIT, FILTER_A, FILTER_B,
- CONTACT_INFORMATION, MEMCPY, CLOCK_GETTIME, COMPUTE_FORWARD_KINEMATICS, GET_LINK_STATE) = range(len(FUNCTIONS))
+ CONTACT_INFORMATION, MEMCPY, CLOCK_GETTIME, COMPUTE_FORWARD_KINEMATICS, GET_LINK_STATE,
+ COMPUTE_LINK_VELOCITY) = range(len(FUNCTIONS))
 
 # struct b3LinkState, 33 doubles: the CoM's world position and orientation (x, y, z, w), the
 # inertial frame in the link's, the link frame's world position and orientation, the CoM's
@@ -143,6 +145,7 @@ FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3Su
 LINK_STATE_DOUBLES = 33
 LINK_COM_POSITION = slice(0, 3)
 LINK_FRAME_POSITION, LINK_FRAME_ORIENTATION = slice(14, 17), slice(17, 21)
+LINK_LINEAR_VELOCITY, LINK_ANGULAR_VELOCITY = slice(21, 24), slice(24, 27)
 CLOCK_MONOTONIC = 1
 TORQUE_CONTROL = int(pybullet.TORQUE_CONTROL)
 
@@ -193,6 +196,99 @@ def link_states(functions, ids, links, rows):
         if _call_i32(functions[GET_LINK_STATE], (handle, status, np.int32(links[k]), address)) != 1:
             return FAILED
     return OK
+
+
+@numba.njit(cache=True, nogil=True)
+def rotation_into(x, y, z, w, out, at):
+    """The row-major rotation matrix of the (x, y, z, w) quaternion into out[at:at + 9], with the
+    operations of Bullet's btMatrix3x3::setRotation, which pybullet.getMatrixFromQuaternion runs:
+    the same bits."""
+    s = 2.0 / (x * x + y * y + z * z + w * w)
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    out[at], out[at + 1], out[at + 2] = 1.0 - (yy + zz), xy - wz, xz + wy
+    out[at + 3], out[at + 4], out[at + 5] = xy + wz, 1.0 - (xx + zz), yz - wx
+    out[at + 6], out[at + 7], out[at + 8] = xz - wy, yz + wx, 1.0 - (xx + yy)
+
+
+@numba.njit(cache=True, nogil=True)
+def _transposed_product(rotation, x0, x1, x2, i):
+    """Element i of R^T x, R the row-major (9,) ``rotation``: the sum numpy's matmul makes of a
+    3x3 matrix's transpose and a vector (from zero, in the rows' order, no fused multiply-add)."""
+    total = 0.0
+    total += rotation[i] * x0
+    total += rotation[3 + i] * x1
+    total += rotation[6 + i] * x2
+    return total
+
+
+@numba.njit(cache=True, nogil=True)
+def imu_cycle_end(functions, ids, link, row, last_velocity, up_gravity, dt, bias, rotation, specific_force, gyro):
+    """world.py's IMU at a cycle's end: the IMU link's state with its velocities
+    (pybullet.getLinkState, computeLinkVelocity=1) into ``row`` (a b3LinkState); its frame's
+    rotation (9,) row-major; the specific force (m/s^2, the link's axes) from the change of its
+    linear velocity (m/s, world) over ``dt`` s since ``last_velocity`` (then set to it) plus
+    ``up_gravity``; the gyro (rad/s, the link's axes) plus ``bias``. OK or FAILED."""
+    handle = np.uint64(ids[HANDLE])
+    command = _call_u64(functions[STATE_INIT], (handle, np.int32(ids[BODY])))
+    _call_i32(functions[COMPUTE_LINK_VELOCITY], (command, np.int32(1)))
+    status = _call_u64(functions[SUBMIT], (handle, command))
+    if _call_i32(functions[STATUS_TYPE], (status,)) != ACTUAL_STATE_UPDATE_COMPLETED:
+        return FAILED
+    if _call_i32(functions[GET_LINK_STATE], (handle, status, np.int32(link), np.uint64(row.ctypes.data))) != 1:
+        return FAILED
+    rotation_into(row[17], row[18], row[19], row[20], rotation, 0)
+    a0 = (row[21] - last_velocity[0]) / dt + up_gravity[0]
+    a1 = (row[22] - last_velocity[1]) / dt + up_gravity[1]
+    a2 = (row[23] - last_velocity[2]) / dt + up_gravity[2]
+    for i in range(3):
+        last_velocity[i] = row[21 + i]
+    for i in range(3):
+        specific_force[i] = _transposed_product(rotation, a0, a1, a2, i)
+        gyro[i] = _transposed_product(rotation, row[24], row[25], row[26], i) + bias[i]
+    return OK
+
+
+@numba.njit(cache=True, nogil=True)
+def truth_floats(functions, ids, links, rows, positions, speeds, soles, info, contacts, contact_row, time,
+                 pressure, out):
+    """The floats of ground_truth.pack_truth_sample of world.py's TruthSample, into ``out``: the
+    links' states requested (``link_states``), then the time, the base's frame and twist, every
+    link's CoM (the base's first), the soles' frames (``soles``: the left's link, the right's),
+    the last substep's contacts (the kernel's buffer, ``contact_row``'s columns) and the cycle's
+    three pressure sums. Their count, or FAILED."""
+    if link_states(functions, ids, links, rows) != OK:
+        return FAILED
+    out[0] = time
+    for i in range(3):
+        out[1 + i] = positions[i]
+    rotation_into(positions[3], positions[4], positions[5], positions[6], out, 4)
+    for i in range(6):
+        out[13 + i] = speeds[i]
+    n = 19
+    for i in range(3):
+        out[n + i] = positions[i]
+    n += 3
+    for k in range(links.shape[0]):
+        for i in range(3):
+            out[n + i] = rows[k, i]
+        n += 3
+    for side in range(soles.shape[0]):
+        link = soles[side]
+        for i in range(3):
+            out[n + i] = rows[link, 14 + i]
+        rotation_into(rows[link, 17], rows[link, 18], rows[link, 19], rows[link, 20], out, n + 3)
+        n += 12
+    count = info.view(np.int32)[0]
+    for j in range(count):
+        for c in range(contact_row.shape[0]):
+            out[n + c] = contacts[j, contact_row[c]]
+        n += contact_row.shape[0]
+    for i in range(3):
+        out[n + i] = pressure[i]
+    return n + 3
 
 
 @numba.njit(cache=True, nogil=True)
@@ -299,9 +395,10 @@ def _tanh_loop(ratio, smoothed):
 
 class CompiledSubsteps:
     """A world's substeps through the C API. ``joint_ids`` in the servos' order; ``feet``
-    {side: link index} in the order of the kernel's foot sums."""
+    {side: link index} in the order of the kernel's foot sums; ``soles`` {'left', 'right': the
+    sole link's index}."""
 
-    def __init__(self, client, handle, body, plane, joint_ids, feet):
+    def __init__(self, client, handle, body, plane, joint_ids, feet, soles):
         infos = [pybullet.getJointInfo(body, j, physicsClientId=client) for j in joint_ids]
         # each joint's place in the state's q, and in its qdot (and the torques)
         self.indices = np.array([[info[3] for info in infos], [info[4] for info in infos]], dtype=np.int64)
@@ -339,6 +436,13 @@ class CompiledSubsteps:
         self.ratio, self.smoothed = np.zeros(count), np.zeros(count)
         self._tanh = _tanh_loop(self.ratio, self.smoothed)
         self.sums = np.zeros(SUMS)
+        self.soles = np.array([soles['left'], soles['right']], dtype=np.int64)
+        # the cycle end's IMU: its link's state, rotation (row-major), specific force and gyro
+        self.imu_row = np.zeros(LINK_STATE_DOUBLES)
+        self.imu_rotation, self.specific_force, self.gyro = np.zeros(9), np.zeros(3), np.zeros(3)
+        # a packed TruthSample's floats: at most its size with every contact point the buffer holds
+        self._truth = np.zeros(1 + 12 + 6 + 3 * (links + 1) + 24 + len(CONTACT_ROW) * CONTACT_CAPACITY + 3)
+        self._contact_row = CONTACT_ROW.astype(np.int64)
 
     def joint_states(self):
         """The joints' state now into ``q``, ``v`` (rad, rad/s)."""
@@ -372,3 +476,24 @@ class CompiledSubsteps:
         if link_states(self.functions, self.ids, self.links, self._link_rows) != OK:
             raise RuntimeError('PyBullet C API: the link state request did not complete')
         return self._link_rows
+
+    def imu_cycle_end(self, link, last_velocity, up_gravity, dt, bias):
+        """The kernel ``imu_cycle_end`` into ``imu_row``, ``imu_rotation``, ``specific_force`` and
+        ``gyro`` (``last_velocity`` set to the link's linear velocity now)."""
+        if imu_cycle_end(self.functions, self.ids, link, self.imu_row, last_velocity, up_gravity, dt, bias,
+                         self.imu_rotation, self.specific_force, self.gyro) != OK:
+            raise RuntimeError("PyBullet C API: the IMU link's state request did not complete")
+
+    def truth_floats(self, time, pressure):
+        """The floats of a packed TruthSample (ground_truth.pack_truth_sample) at ``time`` with the
+        cycle's pressure sums (a tuple of three), the contacts the last substep left in the
+        kernel's buffer: a view of this object's buffer, refilled each call."""
+        count = truth_floats(self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds,
+                             self.soles, self.info, self.contacts, self._contact_row, time, pressure, self._truth)
+        if count < 0:
+            raise RuntimeError('PyBullet C API: the link state request did not complete')
+        return self._truth[:count]
+
+    def contact_links(self):
+        """The robot's link index of each contact the last substep left in the buffer, in order."""
+        return self.contact_ints[:int(self.info.view(np.int32)[0]), CONTACT_LINK_A].tolist()

@@ -66,7 +66,7 @@ class ServoBank:
         self.torque = self.state[kernel.TORQUE]
         self._goal_less_zero = self.params[kernel.GOAL_LESS_ZERO]
         self._joint_torque = np.zeros(n)
-        self._present = np.zeros((len(PRESENT_ITEMS), n), dtype=np.int64)
+        self._present = tuple(table_bank.column(name) for name in PRESENT_ITEMS)   # the tables' columns of them
         self._present_bounds = np.ascontiguousarray(np.hstack(table_bank.bounds(PRESENT_ITEMS)).T)
         self._coulomb_speed = np.full(n, self.coulomb_speed)   # an array: array / array costs less than / a float
         self.at_limit_time = np.zeros(n)
@@ -142,6 +142,14 @@ class ServoBank:
         else:
             self._derive()
 
+    def write_goals(self, raw):
+        """A goal_position write of every servo (raw ticks, int64 (servos,), within the item's
+        range): the tables' column and the firmware's cache, as ``refresh_item`` refreshes them
+        after a sync write of every servo (compiled: one call instead of five numpy operations)."""
+        a = self._arrays
+        kernel.write_goals(raw, self.table_bank.column('goal_position'), a['goal_position'], a['min_position_limit'],
+                           a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
+
     def value(self, item_name):
         """The cached array of a control-table item (raw units)."""
         return self._arrays[item_name]
@@ -208,5 +216,4 @@ class ServoBank:
 
     def sample_present(self, position, velocity):
         """Write the present_* items as the firmware would (ticks, velocity and current units)."""
-        kernel.present_items(position, velocity, self.state, self.constants, self._present_bounds, self._present)
-        self.table_bank.write_columns(PRESENT_ITEMS, self._present)
+        kernel.present_items(position, velocity, self.state, self.constants, self._present_bounds, *self._present)

@@ -97,8 +97,11 @@ class SimulatedServos:
             refused, accepted, accepted_raw = [], list(values), raw
         if accepted:
             indices = self._indices_of(accepted)
-            self.table_bank.column(item_name)[indices] = accepted_raw
-            self.bank.refresh_item(item_name, indices)
+            if item_name == 'goal_position' and isinstance(indices, slice):   # every servo: the controller's write
+                self.bank.write_goals(np.array(accepted_raw, dtype=np.int64))
+            else:
+                self.table_bank.column(item_name)[indices] = accepted_raw
+                self.bank.refresh_item(item_name, indices)
         return refused
 
     def _indices_of(self, joints):

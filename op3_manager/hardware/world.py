@@ -16,7 +16,8 @@ import pybullet
 
 from op3_manager import config as cfg
 from op3_manager.hardware.disturbances import BodyWrench, DisturbanceLimits, Disturbances
-from op3_manager.hardware.ground_truth import TruthModel, TruthSample, contact_zmp, cycle_zmp, frame_matrix
+from op3_manager.hardware.ground_truth import (TruthModel, TruthSample, contact_zmp, cycle_zmp, frame_matrix,
+                                              pack_truth_sample)
 from op3_manager.hardware.interface import SimulatedWorld
 from op3_manager.hardware.joint_backend import JointBackend
 from op3_manager.hardware import pybullet_c_api
@@ -114,6 +115,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         use_compiled = world_cfg.get('compiled_substeps', True) and not use_gui
         self._compiled = self._compiled_substeps() if use_compiled else None
         self._sides = tuple(self.foot_links)   # the feet in the order of the compiled foot sums
+        self._contact_names = {}   # the contacts' link indices -> their names (packed_truth_sample)
 
     def _compiled_substeps(self):
         """The substeps through PyBullet's C API (pybullet_c_api.py), or None where its client
@@ -122,7 +124,7 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         if handle is None:
             return None
         return pybullet_c_api.CompiledSubsteps(self.client, handle, self.body, self.plane, self.joint_ids,
-                                               self.foot_links)
+                                               self.foot_links, self.sole_links)
 
     @property
     def compiled(self):
@@ -286,6 +288,12 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         self._cycle_foot_force = {side: total / count for side, total in self._foot_pressure.items()}
         self._foot_pressure = {side: 0.0 for side in self._foot_pressure}
         self._substeps = 0
+        compiled = self._compiled
+        if compiled is not None:   # the same request and operations through the C API (pybullet_c_api.py)
+            compiled.imu_cycle_end(self.imu_link, self._last_imu_velocity, self._up_gravity, cycle_dt, self.gyro_bias)
+            self.specific_force = compiled.specific_force
+            self._imu_state = (self.time, None, None)   # None: the compiled cycle end's
+            return
         state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
         velocity = np.asarray(state[6])
         accel = (velocity - self._last_imu_velocity) / cycle_dt
@@ -306,16 +314,22 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         """OpenCR-like IMU: orientation (x, y, z, w) of imu_link in world, gyro (rad/s) and
         specific force (m/s^2) in imu_link axes, with the configured noise and bias."""
         at, state, rot = self._imu_state
-        if at != self.time:
-            state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1, physicsClientId=self.client)
-            rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        gyro = rot.T @ np.asarray(state[7]) + self.gyro_bias
+        if at == self.time and state is None:   # the compiled cycle end's readings, the gyro's bias in
+            orientation = self._compiled.imu_row[pybullet_c_api.LINK_FRAME_ORIENTATION].copy()
+            gyro = self._compiled.gyro.copy()
+        else:
+            if at != self.time:
+                state = pybullet.getLinkState(self.body, self.imu_link, computeLinkVelocity=1,
+                                              physicsClientId=self.client)
+                rot = np.array(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+            orientation = np.asarray(state[5])
+            gyro = rot.T @ np.asarray(state[7]) + self.gyro_bias
         acc = self.specific_force.copy()
         if self.gyro_noise > 0.0:
             gyro = gyro + self.imu_rng.normal(0.0, self.gyro_noise, 3)
         if self.acc_noise > 0.0:
             acc = acc + self.imu_rng.normal(0.0, self.acc_noise, 3)
-        return {'orientation': np.asarray(state[5]), 'gyro': gyro, 'acc': acc}
+        return {'orientation': orientation, 'gyro': gyro, 'acc': acc}
 
     # ----------------------------------------------------------------- ground truth
     def link_pose(self, link):
@@ -417,6 +431,22 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
             twist = pybullet.getBaseVelocity(self.body, physicsClientId=client)
         return TruthSample(self.time, _frame(pos, orn), twist, (pos,) + coms, soles, self._contact_rows(),
                            self._cycle_pressure, dict(self._cycle_foot_force))
+
+    def packed_truth_sample(self):
+        """``ground_truth.pack_truth_sample(self.truth_sample())``, what the hardware process sends;
+        through the C API in one compiled call (pybullet_c_api.truth_floats) when the substeps went
+        through it and a cycle has ended since the last reset: the same bytes."""
+        at, found = self._contacts_at
+        if self._compiled is None or self._cycle_pressure is None or at != self.time or found is not None:
+            return pack_truth_sample(self.truth_sample())
+        floats = self._compiled.truth_floats(self.time, tuple(self._cycle_pressure))
+        links = self._compiled.contact_links()
+        names = self._contact_names.get(tuple(links))
+        if names is None:
+            names = tuple(self._link_names.get(link, str(link)) for link in links)
+            if len(self._contact_names) < 256:
+                self._contact_names[tuple(links)] = names
+        return floats.tobytes(), names, len(self._link_ids) + 1, True, dict(self._cycle_foot_force)
 
     def ground_truth(self):
         """One cycle's GroundTruth (ground_truth.py; world frame, SI units)."""

@@ -312,7 +312,10 @@ def test_compiled_substeps_are_the_pybullet_modules_to_the_bit(model):
     """The substeps through PyBullet's C API (pybullet_c_api.py) against the same substeps
     through the pybullet module, cycle by cycle: the physical state, the ground truth's sample,
     the IMU and the bus's reads to the bit, through goal changes, a push (one substep a call)
-    and servos driven to their overload error (the kernel stops at the overload margin)."""
+    and servos driven to their overload error (the kernel stops at the overload margin); the
+    packed sample the hardware process sends (one compiled call on the C API's path) is the
+    module path's sample packed, byte for byte."""
+    from op3_manager.hardware.ground_truth import pack_truth_sample
     override = {'servo': {'overload_time': 0.05}}
     worlds = []
     for compiled in (False, True):
@@ -332,10 +335,13 @@ def test_compiled_substeps_are_the_pybullet_modules_to_the_bit(model):
                 if k == 40:
                     hw.world.push((10.0, 14.0, 0.0), 0.1)
                 hw.bus.cycle(CYCLE)
+                packed = hw.world.packed_truth_sample()   # through the C API's kernel on the compiled path
                 sample = hw.world.truth_sample()
+                assert packed == pack_truth_sample(sample), 'cycle %d' % k
                 seen.append((hw.world.state_digest(), sample, hw.world.imu(), hw.bus.bulk_read().rows))
             (digest0, sample0, imu0, rows0), (digest1, sample1, imu1, rows1) = seen
             assert digest0 == digest1 and rows0 == rows1, 'cycle %d' % k
+            assert compiled.world._imu_state[1] is None   # the IMU's readings from the compiled cycle end
             for name in ('time', 'base', 'base_twist', 'link_coms', 'soles', 'contacts', 'cycle_pressure',
                          'cycle_foot_force'):
                 assert getattr(sample0, name) == getattr(sample1, name), 'cycle %d: %s' % (k, name)
