@@ -71,7 +71,8 @@ walking:
     early_touchdown_from: 0.5      # from this share of the single support on (the
                                    # descent; before it, a sole lagging its goal at lift-off looks the same)
     early_touchdown_height: 0.005  # m: a swing sole measured (leg chain + IMU) within this of the support sole's
-    early_touchdown_below_plan: 0.008  # height and this far below its plan has touched down early: it is held
+    early_touchdown_below_plan: 0.005  # height and this far below its plan has touched down early: it is held
+                                   # (8 mm missed the touch-down of a 1.0 N s push, measured 6.8 mm below)
     early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
   dcm_stabilizer:            # modules/dcm_stabilizer.py: the CoM target moved along the observer's DCM (an
     enabled: false           # admittance). Off: it lowers the tilt under a 1 N s push and the largest push

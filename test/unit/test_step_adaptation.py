@@ -120,3 +120,21 @@ def test_a_push_toward_the_swing_foot_is_survived_by_stepping_out_and_not_withou
     without = run_trial(IN_PLACE_RIGHT, 2.0, walking_overrides=ADAPTATION_OFF)
     assert not without.survived
     assert not without.details['adapted']
+
+
+WALKING_TOWARD_THE_SWING_FOOT = (
+    PushCase('walking forward, pushed right at 30 % of a left support', 'walk_forward', 'right', 'left', 0.3),
+    PushCase('walking forward, pushed left at 30 % of a right support', 'walk_forward', 'left', 'right', 0.3))
+
+
+@pytest.mark.parametrize('case', WALKING_TOWARD_THE_SWING_FOOT, ids=('left_support', 'right_support'))
+def test_a_one_newton_second_push_toward_the_swing_foot_tilts_the_torso_under_six_degrees(case):
+    """The balance issue's 1.0 N s sideways target while walking, in its two worst cases of the 24
+    (2026-12-22: 5.75 and 5.79 deg; 6.66 and 6.36 while the early touch-down went unseen, the swing
+    sole measured 6.8 mm below its plan where 8 mm were asked): the swing sole that the roll puts
+    down early is held there, and the walk ends at its goal."""
+    result = run_trial(case, 1.0)
+    assert result.survived, result.reason
+    assert result.max_tilt_deg < 6.0, result.max_tilt_deg
+    assert result.details['adapted'] and result.details['early_touchdowns'], result.details
+    assert result.goal_error_m < 0.03
