@@ -182,14 +182,26 @@ def read_state(functions, ids, positions, speeds, indices, q, v):
 
 
 @numba.njit(cache=True, nogil=True)
+def _state_request(functions, ids, option):
+    """The robot's state requested with one option on (``option``: the index in FUNCTIONS of the
+    request's setter, COMPUTE_FORWARD_KINEMATICS or COMPUTE_LINK_VELOCITY), as pybullet's link
+    state queries send it: the status's handle, or 0 if the request did not complete."""
+    handle = np.uint64(ids[HANDLE])
+    command = _call_u64(functions[STATE_INIT], (handle, np.int32(ids[BODY])))
+    _call_i32(functions[option], (command, np.int32(1)))
+    status = _call_u64(functions[SUBMIT], (handle, command))
+    if _call_i32(functions[STATUS_TYPE], (status,)) != ACTUAL_STATE_UPDATE_COMPLETED:
+        return np.uint64(0)
+    return status
+
+
+@numba.njit(cache=True, nogil=True)
 def link_states(functions, ids, links, rows):
     """pybullet.getLinkStates(links, computeForwardKinematics=1) into ``rows`` (one struct
     b3LinkState a row): the same request and the same b3GetLinkState per link; OK or FAILED."""
     handle = np.uint64(ids[HANDLE])
-    command = _call_u64(functions[STATE_INIT], (handle, np.int32(ids[BODY])))
-    _call_i32(functions[COMPUTE_FORWARD_KINEMATICS], (command, np.int32(1)))
-    status = _call_u64(functions[SUBMIT], (handle, command))
-    if _call_i32(functions[STATUS_TYPE], (status,)) != ACTUAL_STATE_UPDATE_COMPLETED:
+    status = _state_request(functions, ids, COMPUTE_FORWARD_KINEMATICS)
+    if status == 0:
         return FAILED
     for k in range(links.shape[0]):
         address = np.uint64(rows.ctypes.data + k * LINK_STATE_DOUBLES * 8)
@@ -232,10 +244,8 @@ def imu_cycle_end(functions, ids, link, row, last_velocity, up_gravity, dt, bias
     linear velocity (m/s, world) over ``dt`` s since ``last_velocity`` (then set to it) plus
     ``up_gravity``; the gyro (rad/s, the link's axes) plus ``bias``. OK or FAILED."""
     handle = np.uint64(ids[HANDLE])
-    command = _call_u64(functions[STATE_INIT], (handle, np.int32(ids[BODY])))
-    _call_i32(functions[COMPUTE_LINK_VELOCITY], (command, np.int32(1)))
-    status = _call_u64(functions[SUBMIT], (handle, command))
-    if _call_i32(functions[STATUS_TYPE], (status,)) != ACTUAL_STATE_UPDATE_COMPLETED:
+    status = _state_request(functions, ids, COMPUTE_LINK_VELOCITY)
+    if status == 0:
         return FAILED
     if _call_i32(functions[GET_LINK_STATE], (handle, status, np.int32(link), np.uint64(row.ctypes.data))) != 1:
         return FAILED
