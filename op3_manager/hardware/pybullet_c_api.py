@@ -145,7 +145,9 @@ FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3Su
 LINK_STATE_DOUBLES = 33
 LINK_COM_POSITION = slice(0, 3)
 LINK_FRAME_POSITION, LINK_FRAME_ORIENTATION = slice(14, 17), slice(17, 21)
-LINK_LINEAR_VELOCITY, LINK_ANGULAR_VELOCITY = slice(21, 24), slice(24, 27)
+# where the kernels read a b3LinkState's fields: the link frame's position (3) and orientation
+# (x, y, z, w), the velocities asked with computeLinkVelocity (linear 3, angular 3)
+FRAME_POSITION_AT, FRAME_ORIENTATION_AT, LINEAR_VELOCITY_AT, ANGULAR_VELOCITY_AT = 14, 17, 21, 24
 CLOCK_MONOTONIC = 1
 TORQUE_CONTROL = int(pybullet.TORQUE_CONTROL)
 
@@ -249,15 +251,16 @@ def imu_cycle_end(functions, ids, link, row, last_velocity, up_gravity, dt, bias
         return FAILED
     if _call_i32(functions[GET_LINK_STATE], (handle, status, np.int32(link), np.uint64(row.ctypes.data))) != 1:
         return FAILED
-    rotation_into(row[17], row[18], row[19], row[20], rotation, 0)
-    a0 = (row[21] - last_velocity[0]) / dt + up_gravity[0]
-    a1 = (row[22] - last_velocity[1]) / dt + up_gravity[1]
-    a2 = (row[23] - last_velocity[2]) / dt + up_gravity[2]
+    q, v, w = FRAME_ORIENTATION_AT, LINEAR_VELOCITY_AT, ANGULAR_VELOCITY_AT
+    rotation_into(row[q], row[q + 1], row[q + 2], row[q + 3], rotation, 0)
+    a0 = (row[v] - last_velocity[0]) / dt + up_gravity[0]
+    a1 = (row[v + 1] - last_velocity[1]) / dt + up_gravity[1]
+    a2 = (row[v + 2] - last_velocity[2]) / dt + up_gravity[2]
     for i in range(3):
-        last_velocity[i] = row[21 + i]
+        last_velocity[i] = row[v + i]
     for i in range(3):
         specific_force[i] = _transposed_product(rotation, a0, a1, a2, i)
-        gyro[i] = _transposed_product(rotation, row[24], row[25], row[26], i) + bias[i]
+        gyro[i] = _transposed_product(rotation, row[w], row[w + 1], row[w + 2], i) + bias[i]
     return OK
 
 
@@ -285,11 +288,12 @@ def truth_floats(functions, ids, links, rows, positions, speeds, soles, info, co
         for i in range(3):
             out[n + i] = rows[k, i]
         n += 3
+    p, q = FRAME_POSITION_AT, FRAME_ORIENTATION_AT
     for side in range(soles.shape[0]):
         link = soles[side]
         for i in range(3):
-            out[n + i] = rows[link, 14 + i]
-        rotation_into(rows[link, 17], rows[link, 18], rows[link, 19], rows[link, 20], out, n + 3)
+            out[n + i] = rows[link, p + i]
+        rotation_into(rows[link, q], rows[link, q + 1], rows[link, q + 2], rows[link, q + 3], out, n + 3)
         n += 12
     count = info.view(np.int32)[0]
     for j in range(count):
