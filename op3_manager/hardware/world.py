@@ -440,12 +440,12 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         if self._compiled is None or self._cycle_pressure is None or at != self.time or found is not None:
             return pack_truth_sample(self.truth_sample())
         floats = self._compiled.truth_floats(self.time, tuple(self._cycle_pressure))
-        links = self._compiled.contact_links()
-        names = self._contact_names.get(tuple(links))
+        links = tuple(self._compiled.contact_links())
+        names = self._contact_names.get(links)
         if names is None:
             names = tuple(self._link_names.get(link, str(link)) for link in links)
             if len(self._contact_names) < 256:
-                self._contact_names[tuple(links)] = names
+                self._contact_names[links] = names
         return floats.tobytes(), names, len(self._link_ids) + 1, True, dict(self._cycle_foot_force)
 
     def ground_truth(self):
