@@ -78,7 +78,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         way. The last wait decides, not a poll of the pipe: a poll costs 20 us here, once the
         simulation has evicted it from the caches."""
         out['truth'] = world.truth_model.truth(unpack_truth_sample(out['truth']))
-        return ForkingPickler.dumps(('cycle', out))
+        return message(out)
 
     ready = reply()
     conn.send(('ready', dict(ready, truth_model=world.truth_model,

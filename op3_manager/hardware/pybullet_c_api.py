@@ -49,7 +49,7 @@ CONTACT_NORMAL_FORCE = 13   # float64 index: m_normalForce
 
 # a contact row of the ground truth (world.py's ``_contact_rows``): normal force, normal (3),
 # first friction force and its direction (3), second and its direction (3), the point on the ground (3)
-CONTACT_ROW = np.array([13, 9, 10, 11, 14, 16, 17, 18, 15, 19, 20, 21, 6, 7, 8])
+CONTACT_ROW = np.array([13, 9, 10, 11, 14, 16, 17, 18, 15, 19, 20, 21, 6, 7, 8], dtype=np.int64)
 
 # the kernel's result codes
 OK = 0
@@ -143,11 +143,12 @@ FUNCTIONS = (('pybullet', 'b3RequestActualStateCommandInit'), ('pybullet', 'b3Su
 # inertial frame in the link's, the link frame's world position and orientation, the CoM's
 # velocities (not asked for here), an AABB; a row of ``link_states``
 LINK_STATE_DOUBLES = 33
-LINK_COM_POSITION = slice(0, 3)
-LINK_FRAME_POSITION, LINK_FRAME_ORIENTATION = slice(14, 17), slice(17, 21)
-# where the kernels read a b3LinkState's fields: the link frame's position (3) and orientation
-# (x, y, z, w), the velocities asked with computeLinkVelocity (linear 3, angular 3)
+# where its fields start: the link frame's position (3) and orientation (x, y, z, w), the
+# velocities asked with computeLinkVelocity (linear 3, angular 3); the kernels read them there
 FRAME_POSITION_AT, FRAME_ORIENTATION_AT, LINEAR_VELOCITY_AT, ANGULAR_VELOCITY_AT = 14, 17, 21, 24
+LINK_COM_POSITION = slice(0, 3)
+LINK_FRAME_POSITION = slice(FRAME_POSITION_AT, FRAME_POSITION_AT + 3)
+LINK_FRAME_ORIENTATION = slice(FRAME_ORIENTATION_AT, FRAME_ORIENTATION_AT + 4)
 CLOCK_MONOTONIC = 1
 TORQUE_CONTROL = int(pybullet.TORQUE_CONTROL)
 
@@ -456,7 +457,6 @@ class CompiledSubsteps:
         self.imu_rotation, self.specific_force, self.gyro = np.zeros(9), np.zeros(3), np.zeros(3)
         # a packed TruthSample's floats: at most its size with every contact point the buffer holds
         self._truth = np.zeros(1 + 12 + 6 + 3 * (links + 1) + 24 + len(CONTACT_ROW) * CONTACT_CAPACITY + 3)
-        self._contact_row = CONTACT_ROW.astype(np.int64)
 
     def joint_states(self):
         """The joints' state now into ``q``, ``v`` (rad, rad/s)."""
@@ -503,7 +503,7 @@ class CompiledSubsteps:
         cycle's pressure sums (a tuple of three), the contacts the last substep left in the
         kernel's buffer: a view of this object's buffer, refilled each call."""
         count = truth_floats(self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds,
-                             self.soles, self.info, self.contacts, self._contact_row, time, pressure, self._truth)
+                             self.soles, self.info, self.contacts, CONTACT_ROW, time, pressure, self._truth)
         if count < 0:
             raise RuntimeError('PyBullet C API: the link state request did not complete')
         return self._truth[:count]

@@ -106,7 +106,6 @@ class CompiledMeasuredCom:
         return True
 
 
-
 def _random_rotation(rng, scale):
     """A rotation of a random axis by an angle of about ``scale`` rad."""
     axis = rng.normal(0.0, 1.0, 3)
