@@ -190,7 +190,7 @@ def main():
         'both_axes_first_walk_cold': percentiles_us(first),
         'both_axes_same_walk_again': percentiles_us(second),
         'fallbacks_to_proxsuite': mpc.fallbacks,
-        'working_sets_met': len(mpc.active_set._single),
+        'working_sets_met': mpc.active_set.working_sets,
         'proxsuite_both_axes': percentiles_us(prox_times),
         'proxsuite_max_difference': float(max(prox_diff)),
         'osqp_both_axes': osqp_stats,

@@ -27,18 +27,28 @@ sets cycle or a working set makes the system singular (a box that cannot meet th
 Several independent copies of one structure (the IS-MPC's x and y axes: the same H and A, their
 own g, b and box) are solved together, each with its own working set, from one cache of maps that
 the copies share (the two axes meet many of the same working sets).
+
+The iterations run compiled (box_qp_kernel.py): the maps are made here, with numpy, the first time
+a working set is met, and kept in one array that the kernel reads by the set's slot.
 """
 import numpy as np
+
+from op3_manager.modules import box_qp_kernel as kernel
+from op3_manager.robot.kinematics_kernel import BlasBinding, same_bits
 
 
 class BoxEqualityQp:
     """``copies`` independent problems with one structure (H, A). ``solve(g, b, lo, hi)``, each
-    of shape (copies, n) (b: (copies, m)), returns u (copies, n) or None."""
+    of shape (copies, n) (b: (copies, m)), returns u (copies, n) or None. n <= 63 (a working set
+    is a key of two 64-bit words)."""
 
     def __init__(self, hessian, equality, copies=1, max_iterations=10, cache_size=1024):
         h = np.asarray(hessian, dtype=float)
         a = np.atleast_2d(np.asarray(equality, dtype=float))
         self.n, self.m, self.copies = h.shape[0], a.shape[0], int(copies)
+        if self.n > 63:
+            raise ValueError('BoxEqualityQp takes at most 63 variables (a working set is a key of two '
+                             '64-bit words), not %d' % self.n)
         h_inv = np.linalg.inv(h)
         self.h_inv = 0.5 * (h_inv + h_inv.T)
         self.a = a
@@ -58,21 +68,54 @@ class BoxEqualityQp:
         self._bound_rows = np.vstack([np.hstack([-self.h_inv, np.zeros((n, m)), -np.eye(n), np.zeros((n, n))]),
                                       np.hstack([-self.h_inv, np.zeros((n, m)), np.zeros((n, n)), -np.eye(n)])])
         self._free_map = np.hstack([-self.h_inv, np.zeros((n, m + 2 * n))])   # u0 = -H^-1 g
-        self._single = {}       # a copy's working set (bytes) -> its (u; v) map (2n, 3n + m), or None
-        self._following = {}    # a working set -> the one the next solve settled on, the last time
+        # the working sets met: their (u; v) maps (2n, 3n + m) by slot (pages touched as they fill),
+        # a table of key -> slot, and one of key -> the set the next solve settled on, the last time
+        cells = 1 << int(np.ceil(np.log2(2 * max(self.cache_size, 1))))
+        self._maps = np.empty((self.cache_size, 2 * n, self.width))
+        self._sets = np.full((cells, 3), kernel.EMPTY, dtype=np.int64)
+        self._following = np.full((cells, 4), kernel.EMPTY, dtype=np.int64)
+        self.working_sets = 0        # kept now (singular ones included)
+        self._status = np.zeros(kernel.HEADER + kernel.PER_COPY * self.copies + 2, dtype=np.int64)
+        self._status[kernel.MAX_ITERATIONS] = self.max_iterations
+        self._status[kernel.FOLLOWING_CAPACITY] = self.cache_size
         self._data = np.empty((self.copies, self.width))
+        blas = BlasBinding.of_numpy('dgemv')
+        self._gemv, self._sizes = (blas['dgemv'], blas.sizes) if blas is not None else (np.uint64(0), np.zeros(5))
+        if self._gemv and not self.product_matches():
+            self._gemv = np.uint64(0)
         self.iterations = 0
+        self._both = np.zeros((self.copies, 2 * n))
         self.restart()
 
-    def _single_map(self, key, upper, lower):
-        """For one copy's working set (``upper``, ``lower``: bool masks of n), the map of its
-        data (g, b, lo, hi) to (u; v), v = mu + c u, (2n, 3n + m); None when the working set's
-        KKT system is singular."""
-        if key in self._single:
-            return self._single[key]
+    def product_matches(self, samples=4):
+        """Whether the kernel's product through numpy's BLAS gives np.matmul's bits here (random
+        maps and rows of this structure's sizes)."""
+        rng = np.random.default_rng(0)
+        maps = rng.normal(0.0, 1.0, (1, 2 * self.n, self.width))
+        out = np.empty(2 * self.n)
+        for _ in range(samples):
+            maps[0] = rng.normal(0.0, 1.0, maps.shape[1:])
+            row = rng.normal(0.0, 1.0, self.width)
+            kernel.gemv_product(maps, 0, row, out, self._gemv, self._sizes)
+            if not same_bits(out, np.matmul(maps[0], row)):
+                return False
+        return True
+
+    def _add_map(self, key0, key1):
+        """Makes and keeps the (u; v) map, v = mu + c u, of the working set (key0: the variables
+        held at their upper bounds, key1: at their lower ones), or records it singular. A full
+        cache is cleared first."""
         n, m = self.n, self.m
+        if self.working_sets >= self.cache_size:
+            self._sets[:, 0] = kernel.EMPTY
+            self._following[:, 0] = kernel.EMPTY
+            self._status[kernel.FOLLOWING_COUNT] = 0
+            self.working_sets = 0
+        bits = np.arange(n, dtype=np.uint64)
+        upper = (np.uint64(key0) >> bits) & np.uint64(1) == 1
+        lower = (np.uint64(key1) >> bits) & np.uint64(1) == 1
         working = np.flatnonzero(upper | lower)
-        result = None
+        slot = kernel.SINGULAR
         # K is singular exactly when [A; E_W] loses rank: with A's rows dense, when the bounds
         # held leave fewer than m variables free
         if len(working) <= n - m:
@@ -84,12 +127,10 @@ class BoxEqualityQp:
             u_map = self._free_map - self._kkt[m:, index] @ multipliers
             v_map = self.penalty * u_map
             v_map[working] += multipliers[m:]
-            result = np.vstack([u_map, v_map])         # one product gives u and v
-        if len(self._single) >= self.cache_size:
-            self._single.clear()
-            self._following.clear()
-        self._single[key] = result
-        return result
+            slot = self.working_sets
+            self._maps[slot, :n], self._maps[slot, n:] = u_map, v_map    # one product gives u and v
+        kernel.add_set(self._sets, key0, key1, slot)
+        self.working_sets += 1
 
     def pack(self, g, b, lo, hi):
         """The data (g, b, lo, hi), each (copies, n) (b: (copies, m)), in the layout
@@ -105,61 +146,43 @@ class BoxEqualityQp:
         return self.solve_packed(self.pack(g, b, lo, hi))
 
     def solve_packed(self, data, scaled=None):
-        """``solve`` of the data packed by ``pack`` (copies, 3n + m); ``scaled``: the bounds times
-        the penalty c (copies, 2n: lo then hi), if the caller has them. A copy whose working set
-        holds is settled and not computed again while the other's iterates; when the first guess
-        holds for both, the solve is one product per copy and the check of its multipliers and
-        bounds."""
-        n, m, c, copies = self.n, self.m, self.penalty, self.copies
+        """``solve`` of the data packed by ``pack`` (copies, 3n + m), each row contiguous;
+        ``scaled``: the bounds times the penalty c (copies, 2n: lo then hi), if the caller has
+        them. A copy whose working set holds is settled and not computed again while the other's
+        iterates; when the first guess holds for both, the solve is one product per copy and the
+        check of its multipliers and bounds."""
+        n, m = self.n, self.m
+        if data.strides[-1] != data.itemsize:
+            data = np.ascontiguousarray(data)
         if scaled is None:
+            c = self.penalty
             scaled = np.hstack([c * data[:, n + m:2 * n + m], c * data[:, 2 * n + m:]])
-        c_lo, c_hi = scaled[:, :n], scaled[:, n:]
-        both = self._both
-        v = both[:, n:]
-        single, following = self._single, self._following
-        previous = self._keys
-        if previous is not None and all(key in single for key in previous):
-            # the set that followed the last one the last time it was met, or itself; a cache
-            # cleared in the middle of a solve forgets maps the successors it then recorded name
-            keys = [after if after in single else before
-                    for before, after in ((key, following.get(key, key)) for key in previous)]
-            maps = [single[key] for key in keys]
-        else:                   # after a restart: the working sets of the last v and these bounds
-            previous = None
-            upper, lower = v > c_hi, v < c_lo
-            keys = [upper[i].tobytes() + lower[i].tobytes() for i in range(copies)]
-            maps = [self._single_map(keys[i], upper[i], lower[i]) for i in range(copies)]
-        iteration, pending = 0, range(copies)
-        for iteration in range(1, self.max_iterations + 1):
-            if any(maps[i] is None for i in pending):
+        return self.solve_by(kernel.active_set_kernel, data, scaled[:, :n], scaled[:, n:])
+
+    def solve_by(self, function, *arguments):
+        """``solve_packed`` through ``function``, a compiled kernel that takes ``arguments``, then
+        the active set's own (maps, sets, following, both, status, gemv, sizes), and ends as
+        ``active_set_kernel`` ends (it may gather the data first, as lip_mpc_kernel's does; it is
+        called again after each map it misses)."""
+        status = self._status
+        while True:
+            result = function(*arguments, self._maps, self._sets, self._following, self._both, status, self._gemv,
+                              self._sizes)
+            if result != kernel.MISSING:
                 break
-            for i in pending:
-                np.matmul(maps[i], data[i], out=both[i])
-            upper, lower = v > c_hi, v < c_lo
-            changed = []        # a copy whose set holds is settled: its u is this set's minimiser
-            for i in pending:
-                key = upper[i].tobytes() + lower[i].tobytes()
-                if key != keys[i]:
-                    keys[i] = key
-                    changed.append(i)
-                    found = single.get(key)
-                    maps[i] = found if found is not None else self._single_map(key, upper[i], lower[i])
-            pending = changed
-            if not pending:
-                self.iterations = iteration
-                if previous is not None:
-                    for before, after in zip(previous, keys):
-                        following[before] = after
-                self._keys = keys
-                return both[:, :n].copy()
-        self.iterations = iteration
+            missing = kernel.HEADER + kernel.PER_COPY * self.copies
+            self._add_map(int(status[missing]), int(status[missing + 1]))
+        self.iterations = int(status[kernel.ITERATION])
+        if result == kernel.SETTLED:
+            return self._both[:, :self.n].copy()
         self.restart()
         return None
 
     def restart(self, u=None):
         """Forget the last solution (the next solve starts with no bound held), or start from ``u``
         (copies, n), a solution found otherwise, its multipliers taken as zero."""
-        self._both = np.zeros((self.copies, 2 * self.n))     # (u, v) of each copy
+        self._both[:] = 0.0                                  # (u, v) of each copy
         if u is not None:
             self._both[:, self.n:] = self.penalty * np.array(u, dtype=float).reshape(self.copies, self.n)
-        self._keys = None     # the next solve starts from the working sets of _v
+        # the next solve starts from the working sets of v
+        self._status[kernel.PHASE], self._status[kernel.HAS_PREVIOUS] = kernel.START, 0

@@ -27,6 +27,7 @@ import numpy as np
 import proxsuite
 
 from op3_manager.modules.box_qp import BoxEqualityQp
+from op3_manager.modules.lip_mpc_kernel import DECAY_N, ETA, RATE, cycle_kernel
 
 
 class LipModel:
@@ -108,6 +109,9 @@ class LipMpc:
         # (per m^2 of x_u's miss, against the cost's O(1e3) per m^2 of ZMP), so that the ZMP
         # applied stays in its box and misses the stability constraint the least
         self.soft_weight = 1e7
+        self._constants = np.zeros(3)
+        self._constants[RATE], self._constants[DECAY_N], self._constants[ETA] = 2.0 * self.beta, self.decay_n, lip.eta
+        self._row = np.empty((2, 5 * nb + 1))     # a cycle's packed data, then its scaled bounds
         self._start_afresh()
 
     def _start_afresh(self):
@@ -155,14 +159,23 @@ class LipMpc:
         return self._solve_packed(*self._packed_problem(states, last_zmp, z_ref, half, tails))
 
     def solve_at(self, references, k, states, last_zmp):
-        """``solve`` at start cycle ``k`` of ``references`` (BlockedReferences)."""
-        data, scaled = references.data(k)
-        return self._solve_packed(self._finish(data, states, last_zmp, references.tails[k + self.n]), scaled)
+        """``solve`` at start cycle ``k`` of ``references`` (BlockedReferences): gathered and solved
+        in one compiled call (lip_mpc_kernel.py)."""
+        arguments = (references.table, references.index, int(k), states[0], states[1], last_zmp, references.tails,
+                     k + self.n, self._constants, self._row)
+        u = self.active_set.solve_by(cycle_kernel, *arguments)
+        if u is None:   # once more from no bound held (a warm start far from this problem can cycle)
+            u = self.active_set.solve_by(cycle_kernel, *arguments)
+        return self._settled(u, self._row[:, :references.width])
 
     def _solve_packed(self, data, scaled=None):
         u = self.active_set.solve_packed(data, scaled)
         if u is None:   # once more from no bound held (a warm start far from this problem can cycle)
             u = self.active_set.solve_packed(data, scaled)
+        return self._settled(u, data)
+
+    def _settled(self, u, data):
+        """u when the active set settled; otherwise the fallbacks' answer to ``data`` (packed)."""
         if u is not None:
             self.solved, self.status = True, 'solved'
             return u
@@ -270,7 +283,7 @@ class BlockedReferences:
         lo[:], hi[:] = low, high
         np.multiply(lo, mpc.active_set.penalty, out=table[:, 3])
         np.multiply(hi, mpc.active_set.penalty, out=table[:, 4])
-        self._table = table.ravel()
+        self.table = table.ravel()
         # the packed row of start cycle 0: per axis (g, b, lo, hi, penalty lo, penalty hi), b a
         # placeholder (its value is the state's); start cycle k is k further in the table
         window = (sizes - 1) * span + np.asarray(mpc.starts)
@@ -278,13 +291,13 @@ class BlockedReferences:
         axis = (np.arange(2) * self.QUANTITIES * quantity)[:, None]
         row = np.concatenate([window, [0], quantity + window, 2 * quantity + window,
                               3 * quantity + window, 4 * quantity + window])
-        self._index = axis + row[None, :]
+        self.index = axis + row[None, :]
         self.width = 3 * nb + 1
 
     def data(self, k):
         """Start cycle k's packed data (2, 3 blocks + 1) and its bounds times the penalty
         (2, 2 blocks), two views of one fresh array."""
-        row = np.take(self._table, self._index + k)
+        row = np.take(self.table, self.index + k)
         return row[:, :self.width], row[:, self.width:]
 
 

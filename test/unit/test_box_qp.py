@@ -2,6 +2,7 @@
 import numpy as np
 import piqp
 
+from op3_manager.modules import box_qp_kernel as kernel
 from op3_manager.modules.box_qp import BoxEqualityQp
 
 
@@ -92,7 +93,47 @@ def test_a_successor_whose_map_the_cache_forgot_is_not_used():
     b, lo, hi = np.zeros((2, 1)), np.full((2, 12), -0.4), np.full((2, 12), 0.4)
     qp = BoxEqualityQp(h, a, copies=2)
     qp.solve(g, b, lo, hi)
-    for key in qp._keys:
-        qp._following[key] = b'a working set no longer kept'
+    status, forgotten = qp._status, (np.int64(1) << 40, np.int64(0))     # a set never met
+    assert kernel.slot_of(qp._sets, *forgotten) == kernel.EMPTY
+    for copy in range(2):
+        base = kernel.HEADER + kernel.PER_COPY * copy
+        previous = status[base + 2], status[base + 3]
+        cell = kernel.find(qp._following, *previous)
+        qp._following[cell] = previous + forgotten
     u = qp.solve(g, b, lo, hi)
     assert u is not None and np.array_equal(u, BoxEqualityQp(h, a, copies=2).solve(g, b, lo, hi))
+
+
+def test_a_full_cache_is_cleared_and_the_solutions_stay_the_same():
+    """A cache of four working sets, cleared many times over (in the middle of solves too), gives
+    the bits of one that keeps every set, and fails where it fails."""
+    rng = np.random.default_rng(11)
+    h, a = random_structure(rng)
+    small, large = BoxEqualityQp(h, a, copies=2, cache_size=4), BoxEqualityQp(h, a, copies=2)
+    clears = solved = 0
+    for _ in range(80):
+        g = rng.normal(0.0, 2.0, (2, 12))
+        b, lo, hi = rng.uniform(-0.3, 0.3, (2, 1)), np.full((2, 12), -0.4), np.full((2, 12), 0.4)
+        before = small.working_sets
+        u, expected = small.solve(g, b, lo, hi), large.solve(g, b, lo, hi)
+        clears += small.working_sets < before
+        assert (u is None) == (expected is None)        # a few of these boxes cannot meet the equality
+        if u is not None:
+            solved += 1
+            assert np.array_equal(u.view(np.int64), expected.view(np.int64))
+    assert clears > 10 and solved > 60 and large.working_sets > 20
+
+
+def test_the_compiled_product_has_numpys_bits_here():
+    """The kernel multiplies through numpy's own BLAS (found on this machine) and gets np.matmul's
+    bits; the plain sum it falls back on where no BLAS is found solves the same problems."""
+    rng = np.random.default_rng(13)
+    h, a = random_structure(rng)
+    qp = BoxEqualityQp(h, a, copies=2)
+    assert qp._gemv != 0 and qp.product_matches(samples=16)
+    plain = BoxEqualityQp(h, a, copies=2)
+    plain._gemv = np.uint64(0)
+    for _ in range(20):
+        g = rng.normal(0.0, 2.0, (2, 12))
+        b, lo, hi = rng.uniform(-0.3, 0.3, (2, 1)), np.full((2, 12), -0.4), np.full((2, 12), 0.4)
+        assert np.abs(qp.solve(g, b, lo, hi) - plain.solve(g, b, lo, hi)).max() < 1e-12

@@ -118,7 +118,8 @@ def test_a_walk_of_qps_solved_bounded_stable_and_matching_an_independent_solver(
 def test_the_references_table_gives_every_start_cycles_blocks_to_the_bit(plan, lip):
     """BlockedReferences against the blocks computed one problem at a time (numpy's reduceat):
     the same g, boxes and scaled boxes, every bit, at every start cycle of a walk that turns
-    (rotated boxes); and solve_at along the walk gives solve's ZMP to the bit."""
+    (rotated boxes); and solve_at along the walk (gathered and solved compiled) gives solve's
+    block values to the bit."""
     mpc = make_mpc(lip)
     n, nb = WALK['horizon'], mpc.blocks
     samples, half = sampled_zmp_boxes_and_centres(plan, DELTA, n + 1, np.asarray(WALK['zmp_box']))
@@ -142,7 +143,7 @@ def test_the_references_table_gives_every_start_cycles_blocks_to_the_bit(plan, l
     for k in range(int(plan.duration / DELTA)):
         u = one.solve_at(references, k, states, last)
         alone = other.solve(states, last, samples[k:k + n], half[k:k + n], tails[k + n])
-        assert np.array_equal(u[:, 0], alone[:, 0]), k
+        assert np.array_equal(u.view(np.int64), alone.view(np.int64)), k
         states = [lip.step(states[axis], u[axis, 0]) for axis in range(2)]
         last = u[:, 0].copy()
 
