@@ -1,12 +1,21 @@
 """What compiled (numba) kernels need beyond numba itself: a call of a C function at an address,
-and the fused multiply-add of the BLAS kernels numpy's products run on.
+the fused multiply-add of the BLAS kernels numpy's products run on, and a kernel compiled ahead
+of its first call.
 
 Both are LLVM instructions emitted inline, so that the kernels that use them are cached on disk
 (a ctypes function inside a kernel would make its code depend on this process's addresses).
 """
+import numba
 from llvmlite import ir
 from numba.core import types
 from numba.extending import intrinsic
+
+
+def precompile(dispatcher, *arguments):
+    """Compiles ``dispatcher`` (a numba kernel) for the types of ``arguments``, or loads that
+    specialization from the disk cache, without calling it: a kernel first called inside the
+    loop then costs the loop nothing (a first compile takes seconds)."""
+    dispatcher.compile(tuple(numba.typeof(argument) for argument in arguments))
 
 
 def foreign_call(restype):

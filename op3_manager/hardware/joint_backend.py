@@ -37,6 +37,10 @@ class JointBackend:
     def end_cycle(self, cycle_dt):
         """Hook at the end of each control cycle (sensors, ground truth); default nothing."""
 
+    def precompile(self, bank):
+        """Compile the kernels a cycle of ``bank`` (servo.ServoBank) will call, ahead of the loop;
+        default nothing."""
+
     def imu(self):
         """IMU readings, where the backend has a body (None here)."""
         return None

@@ -29,7 +29,7 @@ import pybullet
 from numba.core import types
 
 from op3_manager.hardware.firmware_kernel import firmware_period
-from op3_manager.native_calls import foreign_call
+from op3_manager.native_calls import foreign_call, precompile
 
 MAX_PHYSICS_CLIENTS = 1024            # pybullet.c's client table
 CONTACT_CAPACITY = 256                 # contact points a substep may report (four per touching link)
@@ -457,6 +457,22 @@ class CompiledSubsteps:
         self.imu_rotation, self.specific_force, self.gyro = np.zeros(9), np.zeros(3), np.zeros(3)
         # a packed TruthSample's floats: at most its size with every contact point the buffer holds
         self._truth = np.zeros(1 + 12 + 6 + 3 * (links + 1) + 24 + len(CONTACT_ROW) * CONTACT_CAPACITY + 3)
+
+    def precompile(self, bank_arrays, imu_link, last_velocity, up_gravity, dt, bias):
+        """Every kernel a cycle calls, compiled (or loaded from the disk cache) for the arguments
+        the world passes, none of them called: the world's own arrays for ``bank_arrays`` (the
+        servos' ``kernel_arrays``), ``imu_link``, ``last_velocity``, ``up_gravity``, ``bias`` and
+        the cycle's ``dt`` (s)."""
+        params, state, constants, peaks, torque, coulomb_speed = bank_arrays
+        precompile(substeps, self.functions, self.ids, self._tanh[1], params, state, constants, peaks, torque,
+                   coulomb_speed, self.q, self.v, self.ratio, self.smoothed, self.indices, self.positions, self.speeds,
+                   self.clock, self.info, self.contacts, self.contact_ints, self.foot_of_link, self.sums, 1)
+        precompile(read_state, self.functions, self.ids, self.positions, self.speeds, self.indices, self.q, self.v)
+        precompile(link_states, self.functions, self.ids, self.links, self._link_rows)
+        precompile(imu_cycle_end, self.functions, self.ids, imu_link, self.imu_row, last_velocity, up_gravity, dt, bias,
+                   self.imu_rotation, self.specific_force, self.gyro)
+        precompile(truth_floats, self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds,
+                   self.soles, self.info, self.contacts, CONTACT_ROW, 0.0, (0.0, 0.0, 0.0), self._truth)
 
     def joint_states(self):
         """The joints' state now into ``q``, ``v`` (rad, rad/s)."""

@@ -15,6 +15,7 @@ firmware's behaviour from the next firmware period, as on the servo.
 import numpy as np
 
 from op3_manager.hardware import firmware_kernel as kernel
+from op3_manager.native_calls import precompile
 
 PRESENT_ITEMS = ('present_position', 'present_velocity', 'present_current', 'present_pwm')
 
@@ -149,6 +150,12 @@ class ServoBank:
         a = self._arrays
         kernel.write_goals(raw, self.table_bank.column('goal_position'), a['goal_position'], a['min_position_limit'],
                            a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
+
+    def precompile(self):
+        """``write_goals``'s kernel compiled (or loaded from the disk cache) ahead of the loop."""
+        a, raw = self._arrays, np.zeros(len(self.tables), dtype=np.int64)
+        precompile(kernel.write_goals, raw, self.table_bank.column('goal_position'), a['goal_position'],
+                   a['min_position_limit'], a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
 
     def value(self, item_name):
         """The cached array of a control-table item (raw units)."""

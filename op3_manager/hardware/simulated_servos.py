@@ -53,6 +53,8 @@ class SimulatedServos:
                 table.write('torque_enable', 1)
         self.time = 0.0
         self.peak_speed, self.peak_torque = self.bank.peaks   # rad/s, N.m per servo: the largest met
+        self.bank.precompile()      # the kernels the first cycle calls: compiled now, not in the loop
+        backend.precompile(self.bank)
 
     def _hold(self, q):
         """Present and goal positions at the joint pose q (rad)."""

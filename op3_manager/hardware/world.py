@@ -126,6 +126,14 @@ class PyBulletWorld(JointBackend, SimulatedWorld):
         return pybullet_c_api.CompiledSubsteps(self.client, handle, self.body, self.plane, self.joint_ids,
                                                self.foot_links, self.sole_links)
 
+    def precompile(self, bank):
+        """The C API's kernels (pybullet_c_api.CompiledSubsteps.precompile) compiled for this
+        world's and ``bank``'s arrays, ahead of the first cycle (the cycle's duration typed by the
+        physics step's: a float)."""
+        if self._compiled is not None:
+            self._compiled.precompile(bank.kernel_arrays(), self.imu_link, self._last_imu_velocity, self._up_gravity,
+                                      float(self.dt), self.gyro_bias)
+
     @property
     def compiled(self):
         """True when the substeps go through PyBullet's C API (pybullet_c_api.py)."""

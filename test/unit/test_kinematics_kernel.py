@@ -102,7 +102,12 @@ from op3_manager.modules.deflection_kernel import leg_torques_kernel
 from op3_manager.modules.measured_com_kernel import measured_com_kernel
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.robot.kinematics_kernel import dls_kernel, frames_kernel, support_task_kernel
-kernels = (frames_kernel, support_task_kernel, dls_kernel, measured_com_kernel, leg_torques_kernel)
+from op3_manager.modules.box_qp_kernel import add_set
+from op3_manager.modules.lip_mpc_kernel import cycle_kernel
+from op3_manager.hardware import firmware_kernel, pybullet_c_api as c_api
+kernels = (frames_kernel, support_task_kernel, dls_kernel, measured_com_kernel, leg_torques_kernel, cycle_kernel,
+           add_set, firmware_kernel.write_goals, firmware_kernel.present_items, c_api.substeps, c_api.read_state,
+           c_api.imu_cycle_end, c_api.truth_floats)
 with InProcessRobot() as robot:
     built = [len(kernel.signatures) for kernel in kernels]
     manager, controller = robot.manager, robot.controller
@@ -122,9 +127,11 @@ with InProcessRobot() as robot:
 
 def test_a_walk_loads_no_kernel_specialization_its_modules_did_not_load_when_built():
     """numba compiles (or loads from its cache) one specialization per argument layout, at the
-    first call that needs it: 5-20 ms. The checks at construction make every specialization the
-    cycle uses, so none is made inside the loop (the first walking cycle took 10-12 ms when one
-    was). In a process of its own: the other tests here have made specializations already."""
+    first call that needs it: 5-20 ms from the cache, seconds for a first compile. The checks at
+    construction (and the MPC's start-up walks, the hardware's ``precompile``) make every
+    specialization the cycle uses, so none is made inside the loop (the first walking cycle took
+    10-12 ms when one was; the hardware's first cycle 5 s on a first run after installing). In a
+    process of its own: the other tests here have made specializations already."""
     run = subprocess.run([sys.executable, '-c', WALK_SCRIPT], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]
     counts = json.loads(run.stdout.strip().splitlines()[-1])
