@@ -41,7 +41,11 @@ hardware:
       seed: 7
   process:
     nice: 5                   # the hardware process's niceness in real-time mode (manager.hardware_process): the
-                              # manager's loop gets the CPU first when it wakes at its deadline (lockstep: 0)
+                              # manager's loop gets the CPU first when it wakes at its deadline
+    lockstep_nice: -10        # and in lockstep, where the physics sets the pace: ahead of the node's readers
+                              # (robot_state_publisher, listeners) on a busy machine. Lowering a niceness needs
+                              # the privilege (root, CAP_SYS_NICE or RLIMIT_NICE): without it the process stays
+                              # at the node's, and the node logs it
   world:
     gui: false
     physics_dt: 0.001           # s, 1 kHz; the servo loops run at this rate

@@ -16,6 +16,7 @@ whose imu() and ground_truth() are the last replies' and whose other calls (rese
 synchronous requests. Inputs and outputs are plain Python data, pickled over a pipe.
 """
 import multiprocessing as mp
+import os
 import time
 from multiprocessing.reduction import ForkingPickler
 
@@ -36,13 +37,24 @@ MANAGER_SLOWER = 1e-4   # s: a request waited for longer than this came from the
 WORLD_CALLS = ('reset', 'apply_body_wrench', 'push', 'wrench_in_world', 'base_com_in_link', 'torso_pose')
 
 
+def _renice(increment):
+    """This process's niceness raised (or, where permitted, lowered) by ``increment``: (asked,
+    had) niceness. Lowering it needs the privilege (root, CAP_SYS_NICE, RLIMIT_NICE); without it
+    the process keeps the niceness it had."""
+    before = os.nice(0)
+    try:
+        return before + increment, os.nice(increment)
+    except PermissionError:
+        return before + increment, before
+
+
 def _serve(conn, model_config, hw_cfg, backend, initial_q):
-    import os
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the manager decides when this process ends
-    # the simulator stands in for servos that on the robot compute on their own: it must not
-    # take the CPU from the manager's loop when that wakes up at its deadline
-    os.nice(int(hw_cfg.get('process', {}).get('nice', 0)))
+    # the simulator stands in for servos that on the robot compute on their own: in real time it
+    # must not take the CPU from the manager's loop when that wakes up at its deadline; in
+    # lockstep it sets the pace (the node's choice of ``nice``)
+    niceness = _renice(int(hw_cfg.get('process', {}).get('nice', 0)))
     from op3_manager.hardware.local import build_hardware  # the firmware: only this process needs it
     from op3_manager.robot.model import RobotModel
     model = RobotModel.load(model_config)
@@ -81,7 +93,7 @@ def _serve(conn, model_config, hw_cfg, backend, initial_q):
         return message(out)
 
     ready = reply()
-    conn.send(('ready', dict(ready, truth_model=world.truth_model,
+    conn.send(('ready', dict(ready, truth_model=world.truth_model, niceness=niceness,
                              read_layout=(tuple(bus.names), tuple(bus.read_items)))))
     ahead = None  # the reply of the cycle simulated before its request arrived
     ahead_message = None  # and its message, if it was made before the request came
@@ -207,6 +219,7 @@ class HardwareProcess(HardwareInterface):
         self._pending = False
         self._latest = None          # the last reply; None until the process's first ('ready')
         self.read_layout = None      # (joint names, items) of the process's bulk read
+        self.niceness = None         # (asked, had): the process's niceness (``process.nice``)
         self.truth_model = None      # what makes a GroundTruth of the process's packed samples
         self.bus = ProcessBus(self, tables)
         self.units = Units(device)
@@ -226,6 +239,7 @@ class HardwareProcess(HardwareInterface):
             raise RuntimeError('the hardware process did not start')
         self.read_layout = ready.pop('read_layout')
         self.truth_model = ready.pop('truth_model')
+        self.niceness = ready.pop('niceness')
         self._latest = ready
 
     def start_cycle(self, writes, period):

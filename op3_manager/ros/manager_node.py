@@ -80,6 +80,11 @@ class ManagerNode:
         if self.manager_cfg.get('ini_pose_at_start'):
             self._schedule_ini_pose()
         self.hardware.wait_ready()   # the hardware process's first reply: it has loaded the robot
+        asked, had = getattr(self.hardware, 'niceness', None) or (None, None)
+        if asked != had:
+            rospy.logwarn('the hardware process runs at niceness %d, not the %d asked (config/hardware.yaml '
+                          'process: lowering it needs root or CAP_SYS_NICE); lockstep runs slower on a busy machine'
+                          % (had, asked))
         self.report(STATUS_INFO, 'manager', 'op3_manager up: %s, %d ms cycle, modules %s'
                     % ('lockstep' if self.lockstep else 'real time', round(self.manager.period * 1000),
                        list(self.controller.modules)))
@@ -92,8 +97,9 @@ class ManagerNode:
         if not self.manager_cfg.get('hardware_process', True):
             return build_hardware(self.model, hw_cfg)
         if not self.manager_cfg.get('realtime', False):
-            # lockstep: the manager waits for the physics anyway; no reason to slow it down
-            hw_cfg.setdefault('process', {})['nice'] = 0
+            # lockstep: the physics sets the pace; the node's readers wait for it, not it for them
+            process = hw_cfg.setdefault('process', {})
+            process['nice'] = int(process.get('lockstep_nice', 0))
         # the process loads the robot (2 s) while this one builds its modules and topics (1 s)
         return build_hardware_process(self.model, hw_cfg, wait=False)
 

@@ -612,3 +612,20 @@ def test_the_compiled_firmware_is_the_numpy_model_to_the_bit(model, backlash, ev
         assert np.array_equal(bank.state[kernel.AT_LIMIT], expected[3])
         for got, want in zip((bank.integral, bank.vel_integral, bank.prev_error), state):
             assert got.tobytes() == want.tobytes()
+
+
+def test_a_niceness_the_process_may_not_take_is_reported_not_raised(monkeypatch):
+    """The hardware process asks for ``process.nice`` (lockstep: ``lockstep_nice``, a lower one);
+    where lowering it is not permitted it keeps the niceness it had and says both."""
+    import os
+    from op3_manager.hardware import process
+    current = os.nice(0)
+    assert process._renice(0) == (current, current)
+
+    def refused(increment):
+        if increment < 0:
+            raise PermissionError(1, 'Operation not permitted')
+        return current + increment
+    monkeypatch.setattr(os, 'nice', refused)
+    assert process._renice(-10) == (current - 10, current)
+    assert process._renice(3) == (current + 3, current + 3)
