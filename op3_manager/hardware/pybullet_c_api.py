@@ -458,34 +458,46 @@ class CompiledSubsteps:
         # a packed TruthSample's floats: at most its size with every contact point the buffer holds
         self._truth = np.zeros(1 + 12 + 6 + 3 * (links + 1) + 24 + len(CONTACT_ROW) * CONTACT_CAPACITY + 3)
 
+    # each kernel's arguments, written once: the calls below and ``precompile`` pass the same
+    def _substeps_arguments(self, bank_arrays, steps):
+        return (self.functions, self.ids, self._tanh[1], *bank_arrays, self.q, self.v, self.ratio, self.smoothed,
+                self.indices, self.positions, self.speeds, self.clock, self.info, self.contacts, self.contact_ints,
+                self.foot_of_link, self.sums, steps)
+
+    def _read_state_arguments(self):
+        return self.functions, self.ids, self.positions, self.speeds, self.indices, self.q, self.v
+
+    def _link_states_arguments(self):
+        return self.functions, self.ids, self.links, self._link_rows
+
+    def _imu_arguments(self, link, last_velocity, up_gravity, dt, bias):
+        return (self.functions, self.ids, link, self.imu_row, last_velocity, up_gravity, dt, bias, self.imu_rotation,
+                self.specific_force, self.gyro)
+
+    def _truth_arguments(self, time, pressure):
+        return (self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds, self.soles,
+                self.info, self.contacts, CONTACT_ROW, time, pressure, self._truth)
+
     def precompile(self, bank_arrays, imu_link, last_velocity, up_gravity, dt, bias):
         """Every kernel a cycle calls, compiled (or loaded from the disk cache) for the arguments
         the world passes, none of them called: the world's own arrays for ``bank_arrays`` (the
         servos' ``kernel_arrays``), ``imu_link``, ``last_velocity``, ``up_gravity``, ``bias`` and
         the cycle's ``dt`` (s)."""
-        params, state, constants, peaks, torque, coulomb_speed = bank_arrays
-        precompile(substeps, self.functions, self.ids, self._tanh[1], params, state, constants, peaks, torque,
-                   coulomb_speed, self.q, self.v, self.ratio, self.smoothed, self.indices, self.positions, self.speeds,
-                   self.clock, self.info, self.contacts, self.contact_ints, self.foot_of_link, self.sums, 1)
-        precompile(read_state, self.functions, self.ids, self.positions, self.speeds, self.indices, self.q, self.v)
-        precompile(link_states, self.functions, self.ids, self.links, self._link_rows)
-        precompile(imu_cycle_end, self.functions, self.ids, imu_link, self.imu_row, last_velocity, up_gravity, dt, bias,
-                   self.imu_rotation, self.specific_force, self.gyro)
-        precompile(truth_floats, self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds,
-                   self.soles, self.info, self.contacts, CONTACT_ROW, 0.0, (0.0, 0.0, 0.0), self._truth)
+        precompile(substeps, *self._substeps_arguments(bank_arrays, 1))
+        precompile(read_state, *self._read_state_arguments())
+        precompile(link_states, *self._link_states_arguments())
+        precompile(imu_cycle_end, *self._imu_arguments(imu_link, last_velocity, up_gravity, dt, bias))
+        precompile(truth_floats, *self._truth_arguments(0.0, (0.0, 0.0, 0.0)))
 
     def joint_states(self):
         """The joints' state now into ``q``, ``v`` (rad, rad/s)."""
-        if read_state(self.functions, self.ids, self.positions, self.speeds, self.indices, self.q, self.v) != OK:
+        if read_state(*self._read_state_arguments()) != OK:
             raise RuntimeError('PyBullet C API: the state request did not complete')
 
     def run(self, bank_arrays, steps):
         """Up to ``steps`` substeps from ``q``, ``v`` (the kernel ``substeps``, with ``sums``):
         the substeps done."""
-        params, state, constants, peaks, torque, coulomb_speed = bank_arrays
-        done = substeps(self.functions, self.ids, self._tanh[1], params, state, constants, peaks, torque, coulomb_speed,
-                        self.q, self.v, self.ratio, self.smoothed, self.indices, self.positions, self.speeds,
-                        self.clock, self.info, self.contacts, self.contact_ints, self.foot_of_link, self.sums, steps)
+        done = substeps(*self._substeps_arguments(bank_arrays, steps))
         if done == TOO_MANY_CONTACTS:
             raise RuntimeError('PyBullet C API: more than %d contact points in one step' % CONTACT_CAPACITY)
         if done < 0:
@@ -503,23 +515,21 @@ class CompiledSubsteps:
         """pybullet.getLinkStates of every link (``links``), forward kinematics computed, as an
         array, a struct b3LinkState a row (LINK_*: the fields; the same array each call, refilled);
         the same values to the bit."""
-        if link_states(self.functions, self.ids, self.links, self._link_rows) != OK:
+        if link_states(*self._link_states_arguments()) != OK:
             raise RuntimeError('PyBullet C API: the link state request did not complete')
         return self._link_rows
 
     def imu_cycle_end(self, link, last_velocity, up_gravity, dt, bias):
         """The kernel ``imu_cycle_end`` into ``imu_row``, ``imu_rotation``, ``specific_force`` and
         ``gyro`` (``last_velocity`` set to the link's linear velocity now)."""
-        if imu_cycle_end(self.functions, self.ids, link, self.imu_row, last_velocity, up_gravity, dt, bias,
-                         self.imu_rotation, self.specific_force, self.gyro) != OK:
+        if imu_cycle_end(*self._imu_arguments(link, last_velocity, up_gravity, dt, bias)) != OK:
             raise RuntimeError("PyBullet C API: the IMU link's state request did not complete")
 
     def truth_floats(self, time, pressure):
         """The floats of a packed TruthSample (ground_truth.pack_truth_sample) at ``time`` with the
         cycle's pressure sums (a tuple of three), the contacts the last substep left in the
         kernel's buffer: a view of this object's buffer, refilled each call."""
-        count = truth_floats(self.functions, self.ids, self.links, self._link_rows, self.positions, self.speeds,
-                             self.soles, self.info, self.contacts, CONTACT_ROW, time, pressure, self._truth)
+        count = truth_floats(*self._truth_arguments(time, pressure))
         if count < 0:
             raise RuntimeError('PyBullet C API: the link state request did not complete')
         return self._truth[:count]

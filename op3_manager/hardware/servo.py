@@ -147,15 +147,17 @@ class ServoBank:
         """A goal_position write of every servo (raw ticks, int64 (servos,), within the item's
         range): the tables' column and the firmware's cache, as ``refresh_item`` refreshes them
         after a sync write of every servo (compiled: one call instead of five numpy operations)."""
+        kernel.write_goals(*self._write_goals_arguments(raw))
+
+    def _write_goals_arguments(self, raw):
+        """The kernel's arguments for ``raw`` (``write_goals`` and ``precompile`` pass the same)."""
         a = self._arrays
-        kernel.write_goals(raw, self.table_bank.column('goal_position'), a['goal_position'], a['min_position_limit'],
-                           a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
+        return (raw, self.table_bank.column('goal_position'), a['goal_position'], a['min_position_limit'],
+                a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
 
     def precompile(self):
         """``write_goals``'s kernel compiled (or loaded from the disk cache) ahead of the loop."""
-        a, raw = self._arrays, np.zeros(len(self.tables), dtype=np.int64)
-        precompile(kernel.write_goals, raw, self.table_bank.column('goal_position'), a['goal_position'],
-                   a['min_position_limit'], a['max_position_limit'], self._goal, self._goal_less_zero, self.zero_tick)
+        precompile(kernel.write_goals, *self._write_goals_arguments(np.zeros(len(self.tables), dtype=np.int64)))
 
     def value(self, item_name):
         """The cached array of a control-table item (raw units)."""

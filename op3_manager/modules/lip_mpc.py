@@ -161,7 +161,8 @@ class LipMpc:
     def solve_at(self, references, k, states, last_zmp):
         """``solve`` at start cycle ``k`` of ``references`` (BlockedReferences): gathered and solved
         in one compiled call (lip_mpc_kernel.py)."""
-        arguments = (references.table, references.index, int(k), states[0], states[1], last_zmp, references.tails,
+        k = int(k)
+        arguments = (references.table, references.index, k, states[0], states[1], last_zmp, references.tails,
                      k + self.n, self._constants, self._row)
         u = self.active_set.solve_by(cycle_kernel, *arguments)
         if u is None:   # once more from no bound held (a warm start far from this problem can cycle)
