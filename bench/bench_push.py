@@ -19,6 +19,7 @@ from op3_manager.evaluation.push_recovery import PushCase, largest_survived, run
 OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedback of the walk off
                          'step_adaptation': {'enabled': False},
                          'torso_levelling': {'enabled': False},
+                         'ankle_zmp_control': {'enabled': False},
                          'slip_observer': {'enabled': False}}}      # and odometry from the leg chain alone
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5

@@ -82,6 +82,13 @@ walking:
     dead_zone: [0.02, 0.005] # m (forward, sideways): undisturbed walks reach 1.5-2.2 cm forward
     time_constant: 0.3       # s
     max_offset: [0.005, 0.005]  # m (forward, sideways)
+  ankle_zmp_control:         # modules/ankle_zmp_control.py: the stance ankles' goals turned so that the centre of
+    enabled: true            # pressure follows the MPC's ZMP, on the ZMP estimated from the IMU and the measured CoM
+                             # (the demonstration's tracking 1.74 -> 1.49 cm; docs/design-notes.md, "Ankle ZMP control")
+    gain: [2.5, 0.3]         # m of centre-of-pressure shift per m of ZMP error (forward, sideways)
+    time_constant: 0.08      # s, the error's low-pass
+    max_shift: [0.03, 0.03]  # m (forward, sideways)
+    double_support: true     # both soles in double support, each by its share of the weight
   torso_levelling:           # modules/torso_levelling.py: the torso's target turned back against the support
     enabled: true            # sole's tilt (IMU and leg chain): the worst tilt of a 1.0 N s sideways push while
                              # walking 7.11 -> 6.66 deg; undisturbed walks never reach its dead zone

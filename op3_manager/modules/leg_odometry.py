@@ -99,6 +99,11 @@ class LegOdometry:
         self.last_yaw = yaw_of(pose)
         return pose
 
+    def odom_from_imu_world(self):
+        """The rotation (3x3) from the IMU's own world axes to odom's: the yaw offset fixed the
+        first time the torso's pose was asked for (the identity before)."""
+        return np.eye(3) if self._imu_yaw_offset is None else yaw_matrix(-self._imu_yaw_offset)
+
     def imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
         """The torso's odom orientation from the IMU (None without one): imu_link's orientation
         turned into body_link's, its yaw made relative by the offset fixed the first time

@@ -32,6 +32,7 @@ import numpy as np
 
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, STATUS_WARN, DynamixelState, MotionModule
+from op3_manager.modules.ankle_zmp_control import AnkleZmpControl, estimated_zmp
 from op3_manager.modules.arm_swing import arm_swing
 from op3_manager.modules.config_params import apply_servo_gains, load_module_config
 from op3_manager.modules.dcm_stabilizer import DcmStabilizer
@@ -83,6 +84,8 @@ class WalkState:
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (the observer's)
     stabilizer: DcmStabilizer = None   # with dcm_stabilizer
+    ankle_zmp: AnkleZmpControl = None  # with ankle_zmp_control
+    measured_com: tuple = None      # ((cycle, root side), (3,) odom m): the measured CoM, once a cycle
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
     #                                                      from its early touch-down
@@ -146,6 +149,11 @@ class WalkingModule(MotionModule):
         self.box = np.asarray(p.zmp_box, dtype=float)
         self.gyro_damping = GyroDamping(self.kin, p.gyro_damping.gains) if p.gyro_damping.enabled else None
         self.torso_levelling = TorsoLevelling(p.torso_levelling) if p.torso_levelling.enabled else None
+        # ankle ZMP control: each side's ankle joints (name, link index), the robot's weight (N)
+        self._ankle_links = {side: [(name, int(link)) for name, link in zip(names, self.kin.leg_links[side])
+                                    if name.split('_', 1)[1] in ('ank_pitch', 'ank_roll')]
+                             for side, names in robot.legs.items()}
+        self._weight = robot.total_mass * p.gravity
         self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
 
     @property
@@ -341,6 +349,9 @@ class WalkingModule(MotionModule):
                                                      o.velocity_filter, o.bias_time_constant)
         if self.p.dcm_stabilizer.enabled:
             self.walk.stabilizer = DcmStabilizer(self.p.dcm_stabilizer, self.control_cycle)
+        if self.p.ankle_zmp_control.enabled:
+            self.walk.ankle_zmp = AnkleZmpControl(self.p.ankle_zmp_control, self.control_cycle,
+                                                  self.kc_params['deflection_compensation']['stiffness'])
         self._sample_plan(0)
         self.walk.replanned_phase = 0
         self.walk.touchdown = None
@@ -528,6 +539,9 @@ class WalkingModule(MotionModule):
             self.result[name].goal_position = float(value)
         if self.gyro_damping is not None and sensors and 'gyro_x' in sensors:
             self._damp(q, sensors)
+        if self.walk.ankle_zmp is not None and _imu_quaternion(sensors) is not None and \
+                (phase.kind == 'ss' or self.p.ankle_zmp_control.double_support):
+            self._control_ankle_zmp(q, sensors, phase, root, zmp, weight)
         self._swing_arms()
         self.log.append(WalkingSample(self.walk.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind,
                                       phase.step_index))
@@ -549,6 +563,38 @@ class WalkingModule(MotionModule):
         omega = self._imu_in_body(q) @ np.array([sensors['gyro_x'], sensors['gyro_y'], sensors['gyro_z']])
         for name, offset in self.gyro_damping.offsets(q, omega).items():
             self.result[name].goal_position += offset
+
+    def _control_ankle_zmp(self, q, sensors, phase, root, zmp, root_share):
+        """Ankle ZMP control (ankle_zmp_control.py): the stance ankles' goals offset so that the
+        centre of pressure moves by the shift the estimated ZMP's error against the MPC's ``zmp``
+        (odom x, y) asks; in double support each sole by its share of the weight (the root's
+        ``root_share``)."""
+        imu = _imu_quaternion(sensors)
+        odom_from_imu = self.odom.odom_from_imu_world() @ matrix_from_quaternion(imu)
+        estimate = estimated_zmp(self._measured_com(q, imu, root.side), _specific_force(sensors), odom_from_imu,
+                                 self.p.lip_height, self.p.gravity)
+        if phase.kind == 'ss':
+            shares = {root.side: 1.0}
+        else:
+            other = 'right' if root.side == 'left' else 'left'
+            shares = {root.side: root_share, other: 1.0 - root_share}
+        shift = self.walk.ankle_zmp.update(estimate, zmp, yaw_of(self.walk.feet[root.side]))
+        odom_from_body = odom_from_imu @ self._imu_in_body(q).T
+        frames = self.kin.frames(q)
+        for side, share in shares.items():
+            axes = {name: frames[link, :3, :3] @ self.kin.axis[link] for name, link in self._ankle_links[side]}
+            for name, offset in self.walk.ankle_zmp.joint_offsets(shift, odom_from_body, axes,
+                                                                  share * self._weight).items():
+                self.result[name].goal_position += offset
+
+    def _measured_com(self, q, imu, side):
+        """This cycle's measured CoM (odom, m; state_estimation.measured_com from the ``side``
+        sole), computed once a cycle."""
+        walk = self.walk
+        if walk.measured_com is None or walk.measured_com[0] != (walk.cycle, side):
+            com = measured_com(self.kin.support_com(q, side), walk.feet[side], imu)
+            walk.measured_com = ((walk.cycle, side), com)
+        return walk.measured_com[1]
 
     def _world_from_body(self, q, imu):
         """body_link's orientation in the world (3x3) from the IMU's (x, y, z, w) orientation."""
@@ -576,7 +622,7 @@ class WalkingModule(MotionModule):
         observer's lag, kept continuous when the root sole changes."""
         root, _ = self._root(self.plan.phase_at(self.walk.t))
         imu = _imu_quaternion(sensors)
-        com = measured_com(self.kin.support_com(q, root.side), self.walk.feet[root.side], imu)
+        com = self._measured_com(q, imu, root.side)
         walk = self.walk
         if walk.observed_root is not None and walk.observed_root != root.side:
             before = measured_com(self.kin.support_com(q, walk.observed_root), walk.feet[walk.observed_root], imu)

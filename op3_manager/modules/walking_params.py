@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 from op3_manager.errors import ConfigError
 from op3_manager.modules.config_params import strict_values, typed_values
+from op3_manager.modules.ankle_zmp_control import AnkleZmpControlParams
 from op3_manager.modules.dcm_stabilizer import DcmStabilizerParams
 from op3_manager.modules.torso_levelling import TorsoLevellingParams
 from op3_manager.modules.slip_observer import SlipObserverParams
@@ -51,6 +52,7 @@ class WalkingParams:
     step_adaptation: StepAdaptationParams
     slip_observer: SlipObserverParams
     dcm_stabilizer: DcmStabilizerParams
+    ankle_zmp_control: AnkleZmpControlParams
     torso_levelling: TorsoLevellingParams
     gyro_damping: GyroDampingParams
     t_ss: float                     # s, single support
@@ -83,6 +85,8 @@ class WalkingParams:
                                                                where + '.slip_observer'))
         v['dcm_stabilizer'] = DcmStabilizerParams(**typed_values(DcmStabilizerParams, v['dcm_stabilizer'],
                                                                  where + '.dcm_stabilizer'))
+        v['ankle_zmp_control'] = AnkleZmpControlParams(**typed_values(AnkleZmpControlParams, v['ankle_zmp_control'],
+                                                                      where + '.ankle_zmp_control'))
         v['torso_levelling'] = TorsoLevellingParams(**typed_values(TorsoLevellingParams, v['torso_levelling'],
                                                                    where + '.torso_levelling'))
         v['arm_swing'] = ArmSwing(**typed_values(ArmSwing, v['arm_swing'], where + '.arm_swing'))
