@@ -24,6 +24,9 @@ servo_gains:
   # adds about 0.57 N.m.s/rad of damping to the back-EMF's 0.85 (see docs/design-notes.md, "Landing accuracy").
   # deflection_compensation's stiffness must follow p (test_walking_maths checks it).
   legs: {p: 1600, i: 0, d: 3000}
+  walking: {d: 2000}         # the walking module's own over legs: with the ankle ZMP control the demonstration's
+                             # ZMP tracking 1.49 -> 1.30 cm (the D buzz) and the walking pushes bisected as well or
+                             # better; the stand keeps 3000 once disturbed (its backward push needs it; design-notes.md)
 posture:
   stand_duration: 3.0        # s, CoM from the squat to the walking height
   sit_duration: 3.0          # s, back down to the init pose's CoM
@@ -84,7 +87,7 @@ walking:
     max_offset: [0.005, 0.005]  # m (forward, sideways)
   ankle_zmp_control:         # modules/ankle_zmp_control.py: the stance ankles' goals turned so that the centre of
     enabled: true            # pressure follows the MPC's ZMP, on the ZMP estimated from the IMU and the measured CoM
-                             # (the demonstration's tracking 1.74 -> 1.49 cm; docs/design-notes.md, "Ankle ZMP control")
+                             # (the demonstration's tracking 1.74 -> 1.49 cm; docs/design-notes.md, "Ankle ZMP control ...")
     gain: [2.5, 0.3]         # m of centre-of-pressure shift per m of ZMP error (forward, sideways)
     time_constant: 0.08      # s, the error's low-pass
     max_shift: [0.03, 0.03]  # m (forward, sideways)

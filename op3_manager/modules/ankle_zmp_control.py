@@ -5,8 +5,8 @@ The OP3 has no foot force sensors. What it can know of its ZMP is the linear inv
 ZMP of what it measures (``estimated_zmp``): the whole-body CoM c from the leg chain of the
 support sole and the IMU (state_estimation.measured_com) and the IMU's acceleration a, in odom
 axes, p = c - h a / g (h the LIP's height). Walking undisturbed, that estimate low-passed follows
-the contact forces' ZMP to 0.7 cm (mean distance; docs/design-notes.md, "The ZMP estimated from
-the IMU and the model").
+the contact forces' ZMP to 0.7 cm (mean distance; docs/design-notes.md, "Ankle ZMP control on
+the estimated ZMP").
 
 ``AnkleZmpControl`` low-passes the error p - p_mpc (``time_constant``) and asks the stance soles
 for a centre-of-pressure shift of ``-gain`` x that error (per axis of the support sole: forward,

@@ -139,8 +139,9 @@ class WalkingModule(MotionModule):
         slip = SlipObserver(p.slip_observer, self.control_cycle) if p.slip_observer.enabled else None
         self.odom = LegOdometry(self.kin, robot.config['imu_link'], slip)
         self.ik = KinematicController(robot, self.kc_params, self.kin)
-        if self.servo_gains:
-            apply_servo_gains(self.result, self.servo_gains['legs'], robot.leg_joints)
+        if self.servo_gains:   # the legs' gains, the walk's own over them
+            apply_servo_gains(self.result, dict(self.servo_gains['legs'], **(self.servo_gains.get('walking') or {})),
+                              robot.leg_joints)
         self.lip = LipModel(p.lip_height, p.gravity, self.control_cycle)
         self.horizon = p.horizon
         self.mpc = LipMpc(self.lip, self.horizon, p.mpc_blocks, p.beta, max_iter=p.mpc_max_iter,

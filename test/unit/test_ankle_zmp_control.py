@@ -77,7 +77,8 @@ def test_the_offsets_turn_each_ankle_by_the_torque_that_moves_the_pressure_so_fa
 
 def test_on_the_physics_the_walk_follows_the_mpcs_zmp_closer():
     """The straight walk (the demonstration's), the contact ZMP against the MPC's first ZMP
-    (2026-12-22: mean 1.74 cm without, 1.49 cm with the configured law)."""
+    (2026-12-22, the walk at D 2000: mean 1.57 cm without, 1.30 cm with the configured law; at D 3000
+    1.74 and 1.49)."""
     without = walk_zmp_tracking({'walking.yaml': {'walking': {'ankle_zmp_control': {'enabled': False}}}})
     with_it = walk_zmp_tracking({'walking.yaml': {'walking': {'ankle_zmp_control': {'enabled': True}}}})
     assert with_it.max_tilt_deg < 6.0 and without.max_tilt_deg < 6.0

@@ -83,12 +83,14 @@ def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
     """Walking 0.8 m forward, 1.0 N s to the right at 30 % of a left support (the ground truth's
     tilt; 2026-12-22: 5.75 deg without, 5.41 with the configured law switched on. Before the early
     touch-down of this push was held (2026-12-18): 7.00 and 6.37, so the margin asked was 0.4 deg;
-    what the law adds over the held touch-down is 0.34). Both runs without the ankle ZMP control,
-    which acts on the same push: with it on in both, 5.62 and 5.38 deg."""
-    without_ankles = {'ankle_zmp_control': {'enabled': False}}
-    without = run_trial(TOWARD_THE_SWING_FOOT, 1.0, walking_overrides={'walking': without_ankles})
+    what the law adds over the held touch-down is 0.34). Both runs on the walk the law was measured
+    on: without the ankle ZMP control and at the legs' D of 3000, which act on the same push (with
+    both, 5.67 and 5.45 deg)."""
+    before = {'walking': {'ankle_zmp_control': {'enabled': False}}, 'servo_gains': {'walking': {'d': 3000}}}
+    without = run_trial(TOWARD_THE_SWING_FOOT, 1.0, walking_overrides=before)
     with_it = run_trial(TOWARD_THE_SWING_FOOT, 1.0,
-                        walking_overrides={'walking': dict(without_ankles, dcm_stabilizer={'enabled': True})})
+                        walking_overrides={'walking': dict(before['walking'], dcm_stabilizer={'enabled': True}),
+                                           'servo_gains': before['servo_gains']})
     assert without.survived and with_it.survived, (without.reason, with_it.reason)
     assert without.details['early_touchdowns'] and with_it.details['early_touchdowns']
     assert with_it.max_tilt_deg < without.max_tilt_deg - 0.25, (with_it.max_tilt_deg, without.max_tilt_deg)

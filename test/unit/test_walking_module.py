@@ -171,3 +171,17 @@ def test_a_quiet_hold_lowers_the_legs_d_while_calm_and_restores_it_on_a_disturba
     hold.restart()
     assert hold.gains(gyro(0.0))['d'] == 2000
     assert hold.gains({}) == legs                 # no IMU: the configured gains
+
+
+def test_the_walk_asks_its_own_leg_gains_over_the_legs_and_the_stand_keeps_the_legs(model):
+    """``servo_gains.walking`` over ``servo_gains.legs`` for the walking module's leg servos; the
+    stand module's hold asks ``legs`` once disturbed (its quiet D while calm)."""
+    hw, ctl, m = rig(model)
+    gains = {'legs': {'p': 1600, 'i': 0, 'd': 3000}, 'walking': {'d': 2000}}
+    walker = WalkingModule('walking_module', overrides={'servo_gains': gains})
+    walker.initialize(CYCLE * 1000, model)
+    for name in model.leg_joints:
+        state = walker.result[name]
+        assert (state.position_p_gain, state.position_i_gain, state.position_d_gain) == (1600, 0, 2000), name
+    stand_module = m['stand_module']
+    assert stand_module.servo_gains['legs']['d'] == 3000
