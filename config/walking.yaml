@@ -87,7 +87,7 @@ walking:
     max_offset: [0.005, 0.005]  # m (forward, sideways)
   ankle_zmp_control:         # modules/ankle_zmp_control.py: the stance ankles' goals turned so that the centre of
     enabled: true            # pressure follows the MPC's ZMP, on the ZMP estimated from the IMU and the measured CoM
-                             # (the demonstration's tracking 1.74 -> 1.49 cm; docs/design-notes.md, "Ankle ZMP control ...")
+                             # (the demonstration's tracking 1.74 -> 1.30 cm with the walk's D 2000; design-notes.md)
     gain: [2.5, 0.3]         # m of centre-of-pressure shift per m of ZMP error (forward, sideways)
     time_constant: 0.08      # s, the error's low-pass
     max_shift: [0.03, 0.03]  # m (forward, sideways)
