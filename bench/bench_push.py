@@ -5,7 +5,8 @@ hardware, no ROS; evaluation/push_recovery.py). For each case the largest impuls
 and right at 30 %, 55 % and 80 % of a single support of each foot, and forward and backward (30 %
 of a left support). "Survived": no link but the soles on the ground, torso tilt under 20 deg,
 the stand or the walk ends as planned (the goal within 3 cm / 3 deg). Open loop: the closed
-loop's feedback off (``OPEN_LOOP``). In the same run, each sideways walking case pushed 1.0 N s,
+loop's feedback off and the walk's D as before the ankle ZMP control (``OPEN_LOOP``). In the same
+run, each sideways walking case pushed 1.0 N s,
 closed loop: the torso's largest tilt. Writes build/bench/push.json and push.png.
 Targets: every case closed loop at least 1.5x the open loop's; at 1.0 N s sideways while walking
 the torso tilts under 6 deg."""
@@ -20,7 +21,10 @@ OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedba
                          'step_adaptation': {'enabled': False},
                          'torso_levelling': {'enabled': False},
                          'ankle_zmp_control': {'enabled': False},
-                         'slip_observer': {'enabled': False}}}      # and odometry from the leg chain alone
+                         'slip_observer': {'enabled': False}},      # and odometry from the leg chain alone
+             # and the legs' D the walk asked before its ankle ZMP control (the walk's own 2000 goes
+             # with that control; without it the open loop loses half its figure in two cases)
+             'servo_gains': {'walking': {'d': 3000}}}
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5
 TILT_IMPULSE = 1.0          # N s, sideways while walking
