@@ -6,8 +6,8 @@ and right at 30 %, 55 % and 80 % of a single support of each foot, and forward a
 of a left support). "Survived": no link but the soles on the ground, torso tilt under 20 deg,
 the stand or the walk ends as planned (the goal within 3 cm / 3 deg). Open loop: the closed
 loop's feedback off and the walk's D as before the ankle ZMP control (``OPEN_LOOP``). In the same
-run, each sideways walking case pushed 1.0 N s,
-closed loop: the torso's largest tilt. Writes build/bench/push.json and push.png.
+run, each sideways walking case pushed 1.0 N s, closed loop: the torso's largest tilt. Writes
+build/bench/push.json and push.png.
 Targets: every case closed loop at least 1.5x the open loop's; at 1.0 N s sideways while walking
 the torso tilts under 6 deg."""
 import multiprocessing
