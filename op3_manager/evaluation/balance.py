@@ -15,7 +15,8 @@ from op3_manager.robot.kinematics import yaw_of
 from op3_manager.robot.support import signed_distance, support_polygon
 
 
-def _tilt_deg(pose):
+def tilt_deg(pose):
+    """The angle (deg) between a 4x4 pose's z axis and the vertical."""
     return math.degrees(math.acos(max(-1.0, min(1.0, pose[2, 2]))))
 
 
@@ -57,7 +58,7 @@ class BalanceJudge:
         """One cycle's ground truth while the robot does ``label``."""
         self.labels.add(label)
         torso = truth.torso_pose
-        self.max_tilt = max(self.max_tilt, _tilt_deg(torso))
+        self.max_tilt = max(self.max_tilt, tilt_deg(torso))
         if label in ('standing', 'walk'):
             self.min_height_standing = min(self.min_height_standing, torso[2, 3])
         self.non_sole_contacts.update(truth.non_sole_contacts)
@@ -80,7 +81,7 @@ class BalanceJudge:
                 del self.pending_landing[side]
                 self.landings[side].append(soles[side][:2, 3].copy())
             if force > self.p['contact_on']:
-                self.max_sole_tilt[label] = max(self.max_sole_tilt.get(label, 0.0), _tilt_deg(soles[side]))
+                self.max_sole_tilt[label] = max(self.max_sole_tilt.get(label, 0.0), tilt_deg(soles[side]))
             # the ZMP is the cycle's (the ground's push averaged over its substeps): its support
             # polygon holds every sole that carried weight during the cycle
             if truth.feet[side].cycle_normal_force > self.p['contact_off']:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from op3_manager import config as cfg
+from op3_manager.evaluation.balance import tilt_deg
 from op3_manager.evaluation.in_process import InProcessRobot
 from op3_manager.modules.navigator import NavigationGoal
 from op3_manager.robot.kinematics import wrap_angle, yaw_of
@@ -71,7 +72,7 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         nonlocal max_tilt
         robot.step()
         truth = world.ground_truth()
-        max_tilt = max(max_tilt, math.degrees(math.acos(max(-1.0, min(1.0, truth.torso_pose[2, 2])))))
+        max_tilt = max(max_tilt, tilt_deg(truth.torso_pose))
         touched.update(truth.non_sole_contacts)
         if walker.walk is not None:
             for k, moved in walker.walk.adapted.items():

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from op3_manager.evaluation.balance import tilt_deg
 from op3_manager.evaluation.in_process import InProcessRobot
 from op3_manager.robot.kinematics import inverse_transform
 
@@ -54,7 +55,7 @@ def walk_zmp_tracking(overrides=None, stand_until=9.0):
         rows, tilt = [], 0.0
         while walker.plan is not None:
             odom_pose, truth = step()
-            tilt = max(tilt, float(np.degrees(np.arccos(min(1.0, truth.torso_pose[2, 2])))))
+            tilt = max(tilt, tilt_deg(truth.torso_pose))
             if walker.plan is None or truth.zmp is None:
                 continue
             world_from_odom = truth.torso_pose @ inverse_transform(odom_pose)

@@ -53,7 +53,6 @@ class AnkleZmpControl:
         self.gain = np.asarray(params.gain, dtype=float)
         self.max_shift = np.asarray(params.max_shift, dtype=float)
         self.rate = 1.0 if params.time_constant <= 0.0 else min(1.0, float(dt) / float(params.time_constant))
-        self.double_support = bool(params.double_support)
         self.stiffness = float(stiffness)
         self.estimate = None       # (2,) m, odom: the last estimated ZMP
         self.error = None          # (2,) m, odom: the low-passed error of the estimated ZMP

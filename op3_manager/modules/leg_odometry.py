@@ -104,6 +104,10 @@ class LegOdometry:
         first time the torso's pose was asked for (the identity before)."""
         return np.eye(3) if self._imu_yaw_offset is None else yaw_matrix(-self._imu_yaw_offset)
 
+    def imu_in_odom(self, imu_quaternion):
+        """imu_link's orientation in odom axes (3x3) from the IMU's (x, y, z, w)."""
+        return self.odom_from_imu_world() @ matrix_from_quaternion(imu_quaternion)
+
     def imu_torso_rotation(self, q, imu_quaternion, chain_pose, frames=None):
         """The torso's odom orientation from the IMU (None without one): imu_link's orientation
         turned into body_link's, its yaw made relative by the offset fixed the first time
@@ -114,7 +118,7 @@ class LegOdometry:
         body_in_imu_world = matrix_from_quaternion(imu_quaternion) @ imu_in_body.T
         if self._imu_yaw_offset is None:
             self._imu_yaw_offset = yaw_of(body_in_imu_world) - yaw_of(chain_pose)
-        return yaw_matrix(-self._imu_yaw_offset) @ body_in_imu_world
+        return self.odom_from_imu_world() @ body_in_imu_world
 
     def measure_landing(self, q, root, landed, imu_quaternion):
         """A landing: the root sole's odom yaw from the IMU's torso yaw less the chain's torso
@@ -152,7 +156,7 @@ class LegOdometry:
             return
         frames = self.kin.frames(q)
         imu_pose = self.kin.link_pose(q, self.imu_link, frames=frames)
-        odom_from_imu = yaw_matrix(-self._imu_yaw_offset) @ matrix_from_quaternion(imu_quaternion)
+        odom_from_imu = self.imu_in_odom(imu_quaternion)
         odom_from_body = odom_from_imu @ imu_pose[:3, :3].T
 
         def imu_from_sole(s):

@@ -571,7 +571,7 @@ class WalkingModule(MotionModule):
         (odom x, y) asks; in double support each sole by its share of the weight (the root's
         ``root_share``)."""
         imu = _imu_quaternion(sensors)
-        odom_from_imu = self.odom.odom_from_imu_world() @ matrix_from_quaternion(imu)
+        odom_from_imu = self.odom.imu_in_odom(imu)
         estimate = estimated_zmp(self._measured_com(q, imu, root.side), _specific_force(sensors), odom_from_imu,
                                  self.p.lip_height, self.p.gravity)
         if phase.kind == 'ss':
@@ -612,7 +612,7 @@ class WalkingModule(MotionModule):
         the root sole and the IMU, placed by the root foot's pose), its bias taken against the
         MPC's prediction for this cycle when the estimate is used bias-corrected."""
         root, _ = self._root(self.plan.phase_at(self.walk.t))
-        com = measured_com(self.kin.support_com(q, root.side), self.walk.feet[root.side], _imu_quaternion(sensors))
+        com = self._measured_com(q, _imu_quaternion(sensors), root.side)
         corrected = self.p.mpc_state == 'estimated'
         predicted = np.array([self.walk.lip_state[0][0], self.walk.lip_state[1][0]])
         self.walk.estimated = self.walk.estimator.update(com[:2], predicted if corrected else None)
