@@ -64,10 +64,13 @@ walking:
     dead_zone: [0.025, 0.012] # m of the disturbance's DCM (forward, sideways) that changes nothing (undisturbed:
                              # up to 2.2 and 0.9-1.0 cm, walking by velocity at 0.15 m/s)
     gain: 2.0                # m of landing per m of DCM beyond the dead zone
-    until: 0.7               # share of the single support after which the landing stays
+    until: 0.95              # share of the single support after which the landing stays
+    late_from: 0.7           # after this share, only a push still arriving moves it: the sideways DCM's size
+    late_rate: 0.45          # growing faster than this (m/s) over late_rate_cycles (a push late in a swing:
+    late_rate_cycles: 3      # 0.7 m/s; a moderate one seen late, 0.28 m/s, is caught as planned)
     max_forward: 0.04        # m
     max_backward: 0.04       # m
-    max_outward: 0.04        # m (inward: down to the planner's min_spacing)
+    max_outward: 0.06        # m (inward: down to the planner's min_spacing; 0.08 tilts a 1.0 N s push 8 deg)
     max_turn: 0.05           # rad: turning steps are not moved (the soles' slip in yaw shows as 1.5 cm of DCM)
     rest_steps: 1            # steps after a moved landing that are not moved (the DCM swinging back from it)
     early_touchdown_moved: 0.01    # m: in a step the adaptation moved this far at least,

@@ -5,7 +5,11 @@ A push the ankle cannot absorb moves the DCM away from the plan's. When the dist
 dead zone around zero, the swing foot's landing moves along it by ``gain`` x the excess: toward
 the side the robot is pushed to, so that the new support catches the DCM there; the MPC
 re-plans the CoM over the moved foot. Only in the first ``until`` share of a single support
-(a later change cannot be stepped), never back toward the plan within a step (a ratchet: the
+(a later change cannot be stepped); after ``late_from`` of it only for a push still arriving
+(``LatePushGate``: the sideways DCM growing faster than ``late_rate``): a push late in a swing
+is caught by moving its landing while the foot comes down, where a moderate push that the DCM
+shows only late is caught by the landing as planned (moved late, it tilts the torso twice as
+much). Never back toward the plan within a step (a ratchet: the
 DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
 outward beyond the landing's own place, and inward no closer to the support foot than the
 planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
@@ -43,6 +47,9 @@ class StepAdaptationParams:
     early_touchdown_below_plan: float   # m: and measured this far below its plan's height
     early_touchdown_height: float  # m: the swing sole measured this close to the support sole's height is down
     early_touchdown_cycles: int    # for this many cycles in a row
+    late_from: float        # share of the single support after which a landing moves only for a push still arriving
+    late_rate: float        # m/s: the sideways DCM's size growing faster than this (LatePushGate)
+    late_rate_cycles: int   # control cycles over which that growth is measured
 
 
 @dataclass(frozen=True)
@@ -73,3 +80,30 @@ def landing_offset(dcm_disturbance, support, landing, previous, params, min_spac
     out = min(max(out, -max(0.0, lateral - min_spacing)), params.max_outward)
     offset[1] = out * outward
     return to_sole.T @ offset
+
+
+class LatePushGate:
+    """Whether a push is still arriving: the size of the disturbance's sideways DCM (the support
+    sole's y axis) growing faster than ``rate`` (m/s) over the last ``cycles`` control cycles of
+    ``dt`` s. A push late in a swing shows so (walking forward, 2.0 N s at 80 % of a support:
+    0.7 m/s), a moderate earlier one only as a slow growth toward the landing (1.0 N s at 55 %:
+    0.28 m/s)."""
+
+    def __init__(self, rate, cycles, dt):
+        self.rate = float(rate)
+        self.cycles = max(int(cycles), 1)
+        self.dt = float(dt)
+        self._sizes = []          # m: the last cycles + 1 sideways sizes, oldest first
+
+    def observe(self, dcm_disturbance, support_yaw):
+        """This cycle's disturbance DCM (m, odom (x, y)), the support sole at ``support_yaw`` (rad)."""
+        x, y = float(dcm_disturbance[0]), float(dcm_disturbance[1])
+        sideways = -math.sin(support_yaw) * x + math.cos(support_yaw) * y
+        self._sizes.append(abs(sideways))
+        del self._sizes[:-self.cycles - 1]
+
+    def arriving(self):
+        """Whether the sideways DCM grew faster than the rate over the window (False until it is full)."""
+        if len(self._sizes) <= self.cycles:
+            return False
+        return (self._sizes[-1] - self._sizes[0]) / (self.cycles * self.dt) > self.rate

@@ -45,7 +45,7 @@ from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.slip_observer import SlipObserver
-from op3_manager.modules.step_adaptation import MovedStep, landing_offset
+from op3_manager.modules.step_adaptation import LatePushGate, MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, compiled_measured_com, measured_com
 from op3_manager.modules.swing import swing_pose
 from op3_manager.modules.torso_levelling import TorsoLevelling
@@ -87,6 +87,8 @@ class WalkState:
     ankle_zmp: AnkleZmpControl = None  # with ankle_zmp_control
     measured_com: tuple = None      # ((cycle, root side), (3,) odom m): the measured CoM, once a cycle
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
+    late_push: LatePushGate = None  # with step adaptation: whether a push is still arriving
+    late_steps: set = field(default_factory=set)         # the steps a push opened after late_from
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
     #                                                      from its early touch-down
     down_cycles: int = 0            # consecutive cycles the swing sole has been measured down early
@@ -348,6 +350,9 @@ class WalkingModule(MotionModule):
             o = self.p.observer
             self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles,
                                                      o.velocity_filter, o.bias_time_constant)
+        if self.p.step_adaptation.enabled:
+            a = self.p.step_adaptation
+            self.walk.late_push = LatePushGate(a.late_rate, a.late_rate_cycles, self.control_cycle)
         if self.p.dcm_stabilizer.enabled:
             self.walk.stabilizer = DcmStabilizer(self.p.dcm_stabilizer, self.control_cycle)
         if self.p.ankle_zmp_control.enabled:
@@ -638,16 +643,22 @@ class WalkingModule(MotionModule):
 
     def _adapt_step(self):
         """Step adaptation (step_adaptation.py): in the first part of a single support the
-        landing under way follows the disturbance's DCM; the plan is re-made from that step on
+        landing under way follows the disturbance's DCM (after ``late_from`` only once a push is
+        seen still arriving); the plan is re-made from that step on
         (the steps after it as they were) and the MPC re-plans over the moved foot."""
         phase = self.plan.phase_at(self.walk.t)
         params = self.p.step_adaptation
+        self.walk.late_push.observe(self.walk.disturbance.dcm, phase.support.yaw)
         if phase.kind != 'ss' or phase.step_index < 0:
             return
         k = phase.step_index
         if self.walk.t - phase.start > params.until * phase.duration:
             self._report_adaptation(k)
             return
+        if self.walk.t - phase.start > params.late_from * phase.duration and k not in self.walk.late_steps:
+            if not self.walk.late_push.arriving():
+                return      # late in the swing: only a push still arriving moves the landing
+            self.walk.late_steps.add(k)
         if k in self.walk.early_touchdown:
             return
         if abs(wrap_angle(phase.swing_to.yaw - phase.swing_from.yaw)) > params.max_turn:

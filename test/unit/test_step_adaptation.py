@@ -8,7 +8,7 @@ import pytest
 from op3_manager.evaluation.push_recovery import PushCase, run_trial
 from op3_manager.modules.disturbance_observer import DisturbanceObserver
 from op3_manager.modules.footsteps import Footstep
-from op3_manager.modules.step_adaptation import StepAdaptationParams, landing_offset
+from op3_manager.modules.step_adaptation import LatePushGate, StepAdaptationParams, landing_offset
 
 OMEGA, DT, LAG = math.sqrt(9.81 / 0.231), 0.008, 6
 
@@ -62,7 +62,8 @@ def test_a_new_root_sole_does_not_show_as_a_disturbance():
     assert np.max(np.abs(d.velocity - expected.velocity)) < 1e-9
 
 
-PARAMS = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.0, 0.0, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3)
+PARAMS = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.0, 0.0, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3,
+                              0.7, 0.45, 3)
 SUPPORT = Footstep('left', 0.30, 0.0475)
 LANDING = Footstep('right', 0.36, -0.0475)
 
@@ -93,7 +94,8 @@ def test_the_landing_never_moves_back_toward_the_plan_within_a_step():
 
 
 def test_forward_limits_and_a_turned_support_foot():
-    params = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.03, 0.01, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3)
+    params = StepAdaptationParams(True, (0.02, 0.008), 2.0, 0.7, 0.03, 0.01, 0.04, 0.05, 1, 0.01, 0.5, 0.008, 0.005, 3,
+                                  0.7, 0.45, 3)
     yaw = math.pi / 2                                            # the support foot faces +y of odom
     support = Footstep('left', 0.0, 0.0, yaw)
     landing = Footstep('right', 0.0475 * 2, 0.06, yaw)           # to its right (+x of odom), ahead
@@ -138,3 +140,59 @@ def test_a_one_newton_second_push_toward_the_swing_foot_tilts_the_torso_under_si
     assert result.max_tilt_deg < 6.0, result.max_tilt_deg
     assert result.details['adapted'] and result.details['early_touchdowns'], result.details
     assert result.goal_error_m < 0.03
+
+
+def test_the_late_push_gate_opens_for_a_fast_growing_sideways_dcm_only():
+    """A push late in a swing grows the sideways DCM at about 0.7 m/s, a moderate one seen late at 0.3."""
+    dt = 0.008
+    for speed, arriving in ((0.7, True), (0.3, False), (-0.7, True)):   # either way: its size grows
+        gate = LatePushGate(0.45, 3, dt)
+        for k in range(3):
+            gate.observe([0.0, speed * k * dt], 0.0)
+            assert not gate.arriving()                   # not before the window is full
+        gate.observe([0.0, speed * 3 * dt], 0.0)
+        assert gate.arriving() is arriving, speed
+    gate = LatePushGate(0.45, 3, dt)                     # the support sole's y axis: odom -x at +90 deg
+    for k in range(4):
+        gate.observe([-0.7 * k * dt, 0.0], math.pi / 2)
+    assert gate.arriving()
+    gate = LatePushGate(0.45, 3, dt)                     # growing forward only: not a sideways push
+    for k in range(4):
+        gate.observe([0.7 * k * dt, 0.0], 0.0)
+    assert not gate.arriving()
+
+
+LATE_TOWARD_THE_SWING_FOOT = PushCase('walking forward, pushed right at 80 % of a left support', 'walk_forward',
+                                      'right', 'left', 0.8)
+
+
+def test_a_push_late_in_a_swing_is_survived_by_moving_the_landing_while_the_foot_comes_down():
+    """2.0 N s at 80 % of a left support, toward the swing foot (the open loop survives 1.70): with
+    the landing free to move until 95 % of the support it lands further out and the walk reaches
+    its goal; with the landing settled at 70 %, as before (2026-12-22), the robot falls over it."""
+    closed = run_trial(LATE_TOWARD_THE_SWING_FOOT, 2.0)
+    assert closed.survived, closed.reason
+    assert closed.goal_error_m < 0.03
+    moved = closed.details['adapted'].get((1, 4))
+    assert moved is not None and moved[1] < -0.01, closed.details
+    settled = run_trial(LATE_TOWARD_THE_SWING_FOOT, 2.0,
+                        walking_overrides={'walking': {'step_adaptation': {'until': 0.7}}})
+    assert not settled.survived
+
+
+MODERATE_AT_55 = PushCase('walking forward, pushed right at 55 % of a left support', 'walk_forward', 'right', 'left',
+                          0.55)
+
+
+def test_a_moderate_push_seen_late_is_caught_by_the_landing_as_planned():
+    """1.0 N s at 55 % of a support: its sideways DCM leaves the dead zone only after 70 % of the
+    support and grows slowly. The gate keeps the landing as planned (the torso tilts about 3 deg);
+    with the gate always open the landing moves 4 cm late and the torso tilts over 6 deg."""
+    gated = run_trial(MODERATE_AT_55, 1.0)
+    assert gated.survived, gated.reason
+    assert not gated.details['adapted'], gated.details
+    assert gated.max_tilt_deg < 4.0, gated.max_tilt_deg
+    open_gate = run_trial(MODERATE_AT_55, 1.0,
+                          walking_overrides={'walking': {'step_adaptation': {'late_rate': -1.0}}})
+    assert open_gate.details['adapted'], open_gate.details
+    assert open_gate.max_tilt_deg > 6.0, open_gate.max_tilt_deg
