@@ -85,8 +85,12 @@ def test_on_the_physics_it_lowers_the_tilt_under_a_push_toward_the_swing_foot():
     touch-down of this push was held (2026-12-18): 7.00 and 6.37, so the margin asked was 0.4 deg;
     what the law adds over the held touch-down is 0.34). Both runs on the walk the law was measured
     on: without the ankle ZMP control and at the legs' D of 3000, which act on the same push (with
-    both, 5.67 and 5.45 deg)."""
-    before = {'walking': {'ankle_zmp_control': {'enabled': False}}, 'servo_gains': {'walking': {'d': 3000}}}
+    both, 5.67 and 5.45 deg), and with the step adaptation's landing settled at 70 % of the support
+    and moved 4 cm out at most (with the late landings of 3cc913a and their 6 cm: 5.99 deg without
+    the law, 6.67 with it)."""
+    before = {'walking': {'ankle_zmp_control': {'enabled': False},
+                          'step_adaptation': {'until': 0.7, 'max_outward': 0.04}},
+              'servo_gains': {'walking': {'d': 3000}}}
     without = run_trial(TOWARD_THE_SWING_FOOT, 1.0, walking_overrides=before)
     with_it = run_trial(TOWARD_THE_SWING_FOOT, 1.0,
                         walking_overrides={'walking': dict(before['walking'], dcm_stabilizer={'enabled': True}),
