@@ -65,9 +65,9 @@ walking:
                              # up to 2.2 and 0.9-1.0 cm, walking by velocity at 0.15 m/s)
     gain: 2.0                # m of landing per m of DCM beyond the dead zone
     until: 0.95              # share of the single support after which the landing stays
-    late_from: 0.7           # after this share, only a push still arriving moves it: the sideways DCM's size
-    late_rate: 0.45          # growing faster than this (m/s) over late_rate_cycles (a push late in a swing:
-    late_rate_cycles: 3      # 0.7 m/s; a moderate one seen late, 0.28 m/s, is caught as planned)
+    late_from: 0.7           # after this share, only a landing not moved yet, for a push still arriving: the
+    late_rate: 0.45          # sideways DCM's size growing faster than this (m/s) over late_rate_cycles (a push
+    late_rate_cycles: 3      # late in a swing: 0.7 m/s; a moderate one seen late, 0.28 m/s, is caught as planned)
     max_forward: 0.04        # m
     max_backward: 0.04       # m
     max_outward: 0.06        # m (inward: down to the planner's min_spacing; 0.08 tilts a 1.0 N s push 8 deg)
@@ -81,9 +81,10 @@ walking:
                                    # (8 mm missed the touch-down of a 1.0 N s push, measured 6.8 mm below)
     early_touchdown_cycles: 3      # when measured so this many cycles in a row (one glitch is not a touch-down)
   dcm_stabilizer:            # modules/dcm_stabilizer.py: the CoM target moved along the observer's DCM (an
-    enabled: false           # admittance). Off: it lowers the tilt under a 1 N s push and the largest push
-                             # survived in several cases (docs/design-notes.md, "The DCM stabilizer"); it
-                             # follows the observer's DCM, with or without step_adaptation
+    enabled: false           # admittance). Off: it lowered the tilt under a 1 N s push and the largest push
+                             # survived in several cases (docs/design-notes.md, "The DCM stabilizer"); with
+                             # the late landings it raises that tilt (5.99 -> 6.67 deg); it follows the
+                             # observer's DCM, with or without step_adaptation
     gain: [0.8, 0.8]         # m of CoM target per m of DCM beyond the dead zone (forward, sideways)
     dead_zone: [0.02, 0.005] # m (forward, sideways): undisturbed walks reach 1.5-2.2 cm forward
     time_constant: 0.3       # s

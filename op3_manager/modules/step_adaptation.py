@@ -5,12 +5,13 @@ A push the ankle cannot absorb moves the DCM away from the plan's. When the dist
 dead zone around zero, the swing foot's landing moves along it by ``gain`` x the excess: toward
 the side the robot is pushed to, so that the new support catches the DCM there; the MPC
 re-plans the CoM over the moved foot. Only in the first ``until`` share of a single support
-(a later change cannot be stepped); after ``late_from`` of it only for a push still arriving
-(``LatePushGate``: the sideways DCM growing faster than ``late_rate``): a push late in a swing
-is caught by moving its landing while the foot comes down, where a moderate push that the DCM
-shows only late is caught by the landing as planned (moved late, it tilts the torso twice as
-much). Never back toward the plan within a step (a ratchet: the
-DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
+(a later change cannot be stepped); after ``late_from`` of it only a landing not moved yet, and
+only for a push still arriving (``LatePushGate``: the sideways DCM growing faster than
+``late_rate``). A push late in a swing is caught by moving its landing while the foot comes
+down; a moderate push that the DCM shows only late is caught by the landing as planned (moved
+late, it tilts the torso twice as much), and a landing a push moved early settles as before
+(moved on late, a 2.0 N s push at 55 % of a support falls). Never back toward the plan within a
+step (a ratchet: the DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
 outward beyond the landing's own place, and inward no closer to the support foot than the
 planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
 DCM swings back from the recovery (left free, a 1.45 N s push fell with the next two steps moved

@@ -88,7 +88,7 @@ class WalkState:
     measured_com: tuple = None      # ((cycle, root side), (3,) odom m): the measured CoM, once a cycle
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     late_push: LatePushGate = None  # with step adaptation: whether a push is still arriving
-    late_steps: set = field(default_factory=set)         # the steps a push opened after late_from
+    late_steps: set = field(default_factory=set)         # the steps a late push opened after late_from
     early_touchdown: dict = field(default_factory=dict)  # step index -> the swing sole's odom pose (4x4) held
     #                                                      from its early touch-down
     down_cycles: int = 0            # consecutive cycles the swing sole has been measured down early
@@ -643,8 +643,8 @@ class WalkingModule(MotionModule):
 
     def _adapt_step(self):
         """Step adaptation (step_adaptation.py): in the first part of a single support the
-        landing under way follows the disturbance's DCM (after ``late_from`` only once a push is
-        seen still arriving); the plan is re-made from that step on
+        landing under way follows the disturbance's DCM (after ``late_from`` only a landing not
+        moved yet, once a push is seen still arriving); the plan is re-made from that step on
         (the steps after it as they were) and the MPC re-plans over the moved foot."""
         phase = self.plan.phase_at(self.walk.t)
         params = self.p.step_adaptation
@@ -656,8 +656,8 @@ class WalkingModule(MotionModule):
             self._report_adaptation(k)
             return
         if self.walk.t - phase.start > params.late_from * phase.duration and k not in self.walk.late_steps:
-            if not self.walk.late_push.arriving():
-                return      # late in the swing: only a push still arriving moves the landing
+            if k in self.walk.adapted or not self.walk.late_push.arriving():
+                return      # late in the swing: only a push arriving late moves the landing
             self.walk.late_steps.add(k)
         if k in self.walk.early_touchdown:
             return

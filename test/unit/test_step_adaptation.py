@@ -196,3 +196,14 @@ def test_a_moderate_push_seen_late_is_caught_by_the_landing_as_planned():
                           walking_overrides={'walking': {'step_adaptation': {'late_rate': -1.0}}})
     assert open_gate.details['adapted'], open_gate.details
     assert open_gate.max_tilt_deg > 6.0, open_gate.max_tilt_deg
+
+
+def test_a_landing_a_push_moved_early_settles_as_before():
+    """2.0 N s at 55 % of a left support, toward the swing foot: the push moves the landing before
+    70 % of the support, and it settles there (about 1.8 cm out) and the walk reaches its goal.
+    Moved on until 95 % (to its 6 cm), the robot fell backward at the next step (2026-12-22)."""
+    result = run_trial(MODERATE_AT_55, 2.0)
+    assert result.survived, result.reason
+    moved = result.details['adapted'][(1, 4)]
+    assert -0.03 < moved[1] < -0.01, result.details
+    assert result.goal_error_m < 0.03
