@@ -11,9 +11,9 @@ only for a push still arriving (``LatePushGate``: the sideways DCM growing faste
 down; a moderate push that the DCM shows only late is caught by the landing as planned (moved
 late, it tilts the torso twice as much), and a landing a push moved early settles as before
 (moved on late, a 2.0 N s push at 55 % of a support falls). Never back toward the plan within a
-step (a ratchet: the DCM's disturbance shrinks as the plan follows it), within the step limits: forward, backward,
-outward beyond the landing's own place, and inward no closer to the support foot than the
-planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
+step (a ratchet: the DCM's disturbance shrinks as the plan follows it), within the step limits:
+forward, backward, outward beyond the landing's own place, and inward no closer to the support
+foot than the planner's minimum spacing. The ``rest_steps`` steps after a moved landing are not moved: the
 DCM swings back from the recovery (left free, a 1.45 N s push fell with the next two steps moved
 3 and 4 cm the other way). The dead zones keep an undisturbed walk's landings as planned: its
 disturbance stays within 1.5 cm (x, the torso's pitch each step) and 0.5 cm (y) in the goal
@@ -48,7 +48,8 @@ class StepAdaptationParams:
     early_touchdown_below_plan: float   # m: and measured this far below its plan's height
     early_touchdown_height: float  # m: the swing sole measured this close to the support sole's height is down
     early_touchdown_cycles: int    # for this many cycles in a row
-    late_from: float        # share of the single support after which a landing moves only for a push still arriving
+    late_from: float        # share of the single support after which only a landing not moved yet moves, for a
+    #                         push still arriving
     late_rate: float        # m/s: the sideways DCM's size growing faster than this (LatePushGate)
     late_rate_cycles: int   # control cycles over which that growth is measured
 

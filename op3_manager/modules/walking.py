@@ -652,10 +652,11 @@ class WalkingModule(MotionModule):
         if phase.kind != 'ss' or phase.step_index < 0:
             return
         k = phase.step_index
-        if self.walk.t - phase.start > params.until * phase.duration:
+        elapsed = self.walk.t - phase.start   # s of the single support
+        if elapsed > params.until * phase.duration:
             self._report_adaptation(k)
             return
-        if self.walk.t - phase.start > params.late_from * phase.duration and k not in self.walk.late_steps:
+        if elapsed > params.late_from * phase.duration and k not in self.walk.late_steps:
             if k in self.walk.adapted or not self.walk.late_push.arriving():
                 return      # late in the swing: only a push arriving late moves the landing
             self.walk.late_steps.add(k)
