@@ -20,6 +20,7 @@ from op3_manager.evaluation.push_recovery import PushCase, largest_survived, run
 OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedback of the walk off
                          'step_adaptation': {'enabled': False},
                          'torso_levelling': {'enabled': False},
+                         'swing_counterweight': {'enabled': False},
                          'ankle_zmp_control': {'enabled': False},
                          'slip_observer': {'enabled': False}},      # and odometry from the leg chain alone
              # and the legs' D the walk asked before its ankle ZMP control (the walk's own 2000 goes

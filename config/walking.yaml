@@ -103,6 +103,14 @@ walking:
     gain: 0.5                # of the tilt beyond the dead zone
     dead_zone_deg: 1.0
     cap_deg: 1.0
+  swing_counterweight:       # modules/swing_counterweight.py: the swing leg's hip roll abducted against a push
+    enabled: true            # toward the support foot (the DCM outward of the support sole, which no landing can
+                             # catch): walking, pushed toward the support foot at 30 % of a support, 1.45 -> 1.60 N s
+                             # survived (docs/design-notes.md, "The swing leg as a counterweight")
+    dead_zone: 0.012         # m of the disturbance's DCM outward of the support sole (undisturbed: up to 1.0 cm)
+    gain: 20.0               # rad of hip roll per m beyond it
+    max_angle: 0.5           # rad
+    release_time: 0.15       # s: the abduction's decay once the push no longer asks for it
   slip_observer:             # modules/slip_observer.py: odometry follows a support sole sliding on the floor
     enabled: true            # (the IMU's acceleration against the leg chain, while walking)
     acc_noise: 0.05          # m/s^2 a cycle: the accelerometer and gravity leaking through its tilt

@@ -46,7 +46,8 @@ class TrialResult:
     goal_error_m: float = None
     goal_error_deg: float = None
     details: dict = field(default_factory=dict)   # 'adapted': (walk id, step) -> the landing's offset (odom
-    #                                               m); 'early_touchdowns': the (walk id, step)s held
+    #                                               m); 'early_touchdowns': the (walk id, step)s held;
+    #                                               'counterweight': the swing leg's largest abduction (rad)
 
 
 def _world_stance(truth):
@@ -60,16 +61,18 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
               observe=3.0, tolerances=(0.03, 3.0)):
     """One push of ``impulse`` N s in ``case``; ``walking_overrides`` (a dict merged into the
     walking config of every module that reads it) selects e.g. the closed loop. The result's
-    details hold the landings the step adaptation moved and the early touch-downs it held."""
+    details hold the landings the step adaptation moved, the early touch-downs it held and the
+    swing counterweight's largest abduction."""
     overrides = cfg.merged(walking_overrides or {}, IN_PLACE if case.activity == 'walk_in_place' else {})
     robot = InProcessRobot({'walking.yaml': overrides})
     manager, c, world = robot.manager, robot.controller, robot.world
     walker, navigator = robot.walker, c.modules['navigator']
     max_tilt, touched = 0.0, set()
     adapted, held = {}, set()          # (walk id, step) -> the landing's offset; steps held at an early touch-down
+    abducted = 0.0                     # rad: the swing counterweight's largest angle
 
     def step():
-        nonlocal max_tilt
+        nonlocal max_tilt, abducted
         robot.step()
         truth = world.ground_truth()
         max_tilt = max(max_tilt, tilt_deg(truth.torso_pose))
@@ -78,6 +81,8 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
             for k, moved in walker.walk.adapted.items():
                 adapted[(walker.walk_id, k)] = [float(v) for v in moved.offset]
             held.update((walker.walk_id, k) for k in walker.walk.early_touchdown)
+            if walker.walk.counterweight is not None:
+                abducted = max(abducted, walker.walk.counterweight.angle)
         return truth
 
     def push():
@@ -146,6 +151,7 @@ def run_trial(case, impulse, duration=0.1, walking_overrides=None, forward_goal=
         result = trial()
         result.details['adapted'] = adapted
         result.details['early_touchdowns'] = sorted(held)
+        result.details['counterweight'] = abducted
         return result
     finally:
         robot.close()

@@ -12,7 +12,8 @@ swing foot's pose from swing.py; the kinematic controller -> leg goals; the arms
 gait frequency, opposite to the legs. With the IMU: gyro damping on the leg goals
 (gyro_damping.py), and the step adaptation (step_adaptation.py): before the MPC, the disturbance
 (disturbance_observer.py) may move the landing under way, and a swing sole measured on the
-ground early is held there.
+ground early is held there; a push toward the support foot abducts the swing leg
+(swing_counterweight.py).
 Commands: ``start`` (the configured straight walk from the current stance: the sequencer's
 demonstration), ``stop`` (finish the current step, close the feet, stop); a ``WalkGoal``
 (planner.py: walk to a pose in odom), refused with the planner's reason when it cannot be
@@ -45,6 +46,7 @@ from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.slip_observer import SlipObserver
+from op3_manager.modules.swing_counterweight import SwingCounterweight, abduction_sign
 from op3_manager.modules.step_adaptation import LatePushGate, MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, compiled_measured_com, measured_com
 from op3_manager.modules.swing import swing_pose
@@ -80,11 +82,12 @@ class WalkState:
     unsolved: int = 0               # MPC solves that did not converge
     estimator: CoMEstimator = None
     estimated: tuple = None         # this cycle's estimate (position, velocity), when one is used
-    observer: DisturbanceObserver = None   # with step adaptation or the DCM stabilizer
+    observer: DisturbanceObserver = None   # with step adaptation, the DCM stabilizer or the counterweight
     observed_root: str = None       # the sole the observer's measured CoM was last rooted at
     disturbance: object = None      # this cycle's Disturbance (the observer's)
     stabilizer: DcmStabilizer = None   # with dcm_stabilizer
     ankle_zmp: AnkleZmpControl = None  # with ankle_zmp_control
+    counterweight: SwingCounterweight = None   # with swing_counterweight
     measured_com: tuple = None      # ((cycle, root side), (3,) odom m): the measured CoM, once a cycle
     adapted: dict = field(default_factory=dict)          # step index -> its MovedStep
     late_push: LatePushGate = None  # with step adaptation: whether a push is still arriving
@@ -156,6 +159,10 @@ class WalkingModule(MotionModule):
         self._ankle_links = {side: [(name, int(link)) for name, link in zip(names, self.kin.leg_links[side])
                                     if name.split('_', 1)[1] in ('ank_pitch', 'ank_roll')]
                              for side, names in robot.legs.items()}
+        # the swing counterweight: each side's hip roll joint (name, link index)
+        self._hip_roll_links = {side: next((name, int(link)) for name, link in zip(names, self.kin.leg_links[side])
+                                           if name.split('_', 1)[1] == 'hip_roll')
+                                for side, names in robot.legs.items()}
         self._weight = robot.total_mass * p.gravity
         self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
 
@@ -346,7 +353,8 @@ class WalkingModule(MotionModule):
         self.walk.unsolved = 0
         self.walk.estimator = CoMEstimator(self.lip.eta, self.control_cycle, self.p.measured_velocity_filter,
                                            self.p.bias_time_constant)
-        if self.p.step_adaptation.enabled or self.p.dcm_stabilizer.enabled:   # both follow its disturbance
+        if self.p.step_adaptation.enabled or self.p.dcm_stabilizer.enabled or self.p.swing_counterweight.enabled:
+            # each follows its disturbance
             o = self.p.observer
             self.walk.observer = DisturbanceObserver(self.lip.eta, self.control_cycle, o.lag_cycles,
                                                      o.velocity_filter, o.bias_time_constant)
@@ -355,6 +363,8 @@ class WalkingModule(MotionModule):
             self.walk.late_push = LatePushGate(a.late_rate, a.late_rate_cycles, self.control_cycle)
         if self.p.dcm_stabilizer.enabled:
             self.walk.stabilizer = DcmStabilizer(self.p.dcm_stabilizer, self.control_cycle)
+        if self.p.swing_counterweight.enabled:
+            self.walk.counterweight = SwingCounterweight(self.p.swing_counterweight, self.control_cycle)
         if self.p.ankle_zmp_control.enabled:
             self.walk.ankle_zmp = AnkleZmpControl(self.p.ankle_zmp_control, self.control_cycle,
                                                   self.kc_params['deflection_compensation']['stiffness'])
@@ -548,6 +558,8 @@ class WalkingModule(MotionModule):
         if self.walk.ankle_zmp is not None and _imu_quaternion(sensors) is not None and \
                 (phase.kind == 'ss' or self.p.ankle_zmp_control.double_support):
             self._control_ankle_zmp(q, sensors, phase, root, zmp, weight)
+        if self.walk.counterweight is not None and self.walk.disturbance is not None:
+            self._counterweight(q, phase, root.side)
         self._swing_arms()
         self.log.append(WalkingSample(self.walk.t, zmp_ref.copy(), zmp.copy(), com_ref.copy(), phase.kind,
                                       phase.step_index))
@@ -592,6 +604,23 @@ class WalkingModule(MotionModule):
             for name, offset in self.walk.ankle_zmp.joint_offsets(shift, odom_from_body, axes,
                                                                   share * self._weight).items():
                 self.result[name].goal_position += offset
+
+    def _counterweight(self, q, phase, root_side):
+        """The swing leg abducted against a push toward the support foot (swing_counterweight.py):
+        its hip roll goal turned so that the sole moves away from the other sole."""
+        single = phase.kind == 'ss'
+        support = phase.support.side if single else root_side
+        leg, angle = self.walk.counterweight.update(self.walk.disturbance.dcm, support,
+                                                    yaw_of(self.walk.feet[support]), single)
+        if leg is None:
+            return
+        other = 'right' if leg == 'left' else 'left'
+        name, link = self._hip_roll_links[leg]
+        frames = self.kin.frames(q)
+        sole = frames[self.kin.sole_index[leg], :3, 3]
+        axis = frames[link, :3, :3] @ self.kin.axis[link]
+        away = frames[self.kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)  # the other sole's outward
+        self.result[name].goal_position += abduction_sign(axis, sole - frames[link, :3, 3], away) * angle
 
     def _measured_com(self, q, imu, side):
         """This cycle's measured CoM (odom, m; state_estimation.measured_com from the ``side``

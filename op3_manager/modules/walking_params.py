@@ -10,6 +10,7 @@ from op3_manager.modules.dcm_stabilizer import DcmStabilizerParams
 from op3_manager.modules.torso_levelling import TorsoLevellingParams
 from op3_manager.modules.slip_observer import SlipObserverParams
 from op3_manager.modules.step_adaptation import StepAdaptationParams
+from op3_manager.modules.swing_counterweight import SwingCounterweightParams
 
 MPC_STATES = ('prediction', 'measured', 'estimated')
 FOOTSTEP_FEEDBACK = ('planned', 'measured')
@@ -54,6 +55,7 @@ class WalkingParams:
     dcm_stabilizer: DcmStabilizerParams
     ankle_zmp_control: AnkleZmpControlParams
     torso_levelling: TorsoLevellingParams
+    swing_counterweight: SwingCounterweightParams
     gyro_damping: GyroDampingParams
     t_ss: float                     # s, single support
     t_ds: float                     # s, double support
@@ -89,6 +91,8 @@ class WalkingParams:
                                                                       where + '.ankle_zmp_control'))
         v['torso_levelling'] = TorsoLevellingParams(**typed_values(TorsoLevellingParams, v['torso_levelling'],
                                                                    where + '.torso_levelling'))
+        v['swing_counterweight'] = SwingCounterweightParams(**typed_values(
+            SwingCounterweightParams, v['swing_counterweight'], where + '.swing_counterweight'))
         v['arm_swing'] = ArmSwing(**typed_values(ArmSwing, v['arm_swing'], where + '.arm_swing'))
         for name in ('lip_height', 'gravity', 'beta', 'measured_gain', 'measured_velocity_filter', 'bias_time_constant',
                      't_ss', 't_ds', 't_initial_ds', 't_final_ds', 'v_x', 'swing_height', 'swing_lead',

@@ -1,0 +1,79 @@
+"""The swing leg as a counterweight: its hip roll abducted against a push toward the support foot.
+
+A push toward the support foot in a single support takes the DCM outward of the support sole,
+and no landing can catch it there: the swing foot cannot cross over, and the robot rolls over the
+support sole's outer edge with the swing foot in the air (docs/design-notes.md, "The swing leg as
+a counterweight"). A foot on its edge takes no ankle torque; what is left is the rest of the
+body. Abducting the swing leg, away from the support foot, moves its mass to the other side and
+its swing's reaction rolls the body back toward the inner side.
+
+While the disturbance's DCM (disturbance_observer.py: what the robot measures, less the command
+of the servos' lag) lies further than ``dead_zone`` outward of the support sole, the swing leg's
+hip roll is turned by ``gain`` x the excess, at most ``max_angle``; the angle holds while the
+push grows (a ratchet) and, once it no longer asks as much, or in double support, decays with
+``release_time``, on the leg it was set on (landed too; the choice of 0.15 s against 0.076 and
+0.3 s is in the design notes). Undisturbed walks stay inside the dead zone (their sideways
+disturbance reaches 0.9-1.0 cm). Pushes toward the swing foot take the DCM inward: nothing
+happens.
+Frames: odom for the DCM; body_link for the joint's axis. Units: m, rad, s.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from op3_manager.robot.kinematics import cross
+
+
+@dataclass(frozen=True)
+class SwingCounterweightParams:
+    enabled: bool
+    dead_zone: float        # m of the disturbance's DCM outward of the support sole that changes nothing
+    gain: float             # rad of hip roll per m of DCM beyond it
+    max_angle: float        # rad
+    release_time: float     # s: the abduction's decay once the push no longer asks for it
+
+
+def outward_dcm(dcm_disturbance, support_side, support_yaw):
+    """How far (m) the disturbance's DCM (odom (x, y)) lies outward of the ``support_side`` sole
+    at ``support_yaw`` (rad): along the sole's +y for a left support, -y for a right one."""
+    sideways = -math.sin(support_yaw) * float(dcm_disturbance[0]) + math.cos(support_yaw) * float(dcm_disturbance[1])
+    return sideways if support_side == 'left' else -sideways
+
+
+def abduction_sign(axis, hip_to_sole, away):
+    """+1 or -1: the sign of the hip roll turn that moves the sole along ``away`` (all in one
+    frame): a turn about ``axis`` moves the sole by axis x hip_to_sole."""
+    return 1.0 if float(np.dot(cross(np.asarray(axis, dtype=float), np.asarray(hip_to_sole, dtype=float)),
+                                np.asarray(away, dtype=float))) >= 0.0 else -1.0
+
+
+class SwingCounterweight:
+    def __init__(self, params, dt):
+        """``params`` a SwingCounterweightParams; ``dt`` (s) the control cycle."""
+        self.dead_zone = float(params.dead_zone)
+        self.gain = float(params.gain)
+        self.max_angle = float(params.max_angle)
+        self.decay = math.exp(-float(dt) / float(params.release_time)) if params.release_time > 0.0 else 0.0
+        self.reset()
+
+    def reset(self):
+        self.angle = 0.0          # rad, the abduction applied
+        self.leg = None           # 'left' or 'right': the leg it is applied to
+
+    def update(self, dcm_disturbance, support_side, support_yaw, single_support):
+        """This cycle's disturbance DCM (m, odom (x, y)) and the support sole (side, yaw in rad);
+        returns (the leg to abduct or None, its angle in rad, >= 0)."""
+        wanted = 0.0
+        if single_support:
+            excess = outward_dcm(dcm_disturbance, support_side, support_yaw) - self.dead_zone
+            wanted = min(self.max_angle, self.gain * max(0.0, excess))
+        held = self.angle * self.decay
+        if wanted > held:
+            self.leg = 'right' if support_side == 'left' else 'left'
+            self.angle = wanted
+        else:
+            self.angle = held
+        if self.angle < 1e-4:
+            self.angle, self.leg = 0.0, None
+        return self.leg, self.angle

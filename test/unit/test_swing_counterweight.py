@@ -1,0 +1,93 @@
+"""The swing counterweight's law on synthetic DCMs (outward of the support sole, dead zone, gain,
+cap, the ratchet and its release, double support), the abduction's sign on the OP3's model, and on
+the physics: a push toward the support foot survived with it and not without, a push toward the
+swing foot leaving the swing leg alone."""
+import math
+
+import numpy as np
+
+from op3_manager.evaluation.push_recovery import PushCase, run_trial
+from op3_manager.modules.swing_counterweight import (SwingCounterweight, SwingCounterweightParams, abduction_sign,
+                                                     outward_dcm)
+
+DT = 0.008
+RELEASE = 0.15
+TOWARD_THE_SUPPORT_FOOT = PushCase('in place, left at 30 % of a left support', 'walk_in_place', 'left', 'left', 0.3)
+TOWARD_THE_SWING_FOOT = PushCase('in place, right at 30 % of a left support', 'walk_in_place', 'right', 'left', 0.3)
+
+
+def _counterweight(dead_zone=0.012, gain=20.0, max_angle=0.5, release_time=RELEASE):
+    return SwingCounterweight(SwingCounterweightParams(True, dead_zone, gain, max_angle, release_time), DT)
+
+
+def test_outward_is_the_support_soles_own_side():
+    assert outward_dcm([0.0, 0.02], 'left', 0.0) == 0.02
+    assert outward_dcm([0.0, 0.02], 'right', 0.0) == -0.02
+    # a sole turned 90 deg: its +y is odom's -x
+    assert abs(outward_dcm([-0.03, 0.0], 'left', math.pi / 2) - 0.03) < 1e-12
+    assert abs(outward_dcm([-0.03, 0.0], 'right', math.pi / 2) + 0.03) < 1e-12
+
+
+def test_within_the_dead_zone_or_inward_nothing_moves():
+    cw = _counterweight()
+    for dcm in ([0.0, 0.0119], [0.05, 0.0], [0.0, -0.05]):
+        assert cw.update(dcm, 'left', 0.0, True) == (None, 0.0)
+
+
+def test_beyond_it_the_swing_leg_turns_by_the_gain_of_the_excess_capped():
+    cw = _counterweight()
+    leg, angle = cw.update([0.0, 0.022], 'left', 0.0, True)
+    assert leg == 'right' and abs(angle - 20.0 * 0.010) < 1e-12
+    leg, angle = _counterweight().update([0.0, -0.1], 'right', 0.0, True)
+    assert leg == 'left' and angle == 0.5
+
+
+def test_it_holds_while_the_push_grows_and_releases_with_its_time_constant():
+    cw = _counterweight()
+    cw.update([0.0, 0.032], 'left', 0.0, True)                  # 0.4 rad
+    leg, angle = cw.update([0.0, 0.022], 'left', 0.0, True)     # asks 0.2: the 0.4 decays instead
+    assert leg == 'right' and abs(angle - 0.4 * math.exp(-DT / RELEASE)) < 1e-12
+    for _ in range(12):                                         # double support: nothing new is asked
+        leg, angle = cw.update([0.0, 0.05], 'left', 0.0, False)
+    assert leg == 'right' and abs(angle - 0.4 * math.exp(-13 * DT / RELEASE)) < 1e-12
+    for _ in range(200):
+        leg, angle = cw.update([0.0, 0.0], 'left', 0.0, False)
+    assert (leg, angle) == (None, 0.0)
+
+
+def test_the_abduction_moves_the_swing_sole_away_from_the_other(model, kin):
+    """On the OP3's model at its zero pose: the hip roll turned by the sign moves the sole outward."""
+    q = np.zeros(len(model.joint_names))
+    frames = kin.frames(q)
+    for leg, other in (('left', 'right'), ('right', 'left')):
+        name = '%s_hip_roll' % leg[0]
+        link = kin.leg_links[leg][model.legs[leg].index(name)]
+        axis = frames[link, :3, :3] @ kin.axis[link]
+        sole = frames[kin.sole_index[leg], :3, 3]
+        away = frames[kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)
+        sign = abduction_sign(axis, sole - frames[link, :3, 3], away)
+        turned = q.copy()
+        turned[model.joint_names.index(name)] = 0.1 * sign
+        moved = kin.frames(turned)[kin.sole_index[leg], :3, 3] - sole
+        assert float(moved @ away) > 0.01, (leg, sign, moved)
+
+
+def test_on_the_physics_a_push_toward_the_support_foot_is_survived_with_it():
+    """Walking in place, 1.6 N s to the left at 30 % of a left support (the ground truth; 2026-12-22:
+    with it survived at 17.4 deg, the swing leg abducted 0.5 rad; without, the robot falls over its
+    left side, an elbow on the ground)."""
+    with_it = run_trial(TOWARD_THE_SUPPORT_FOOT, 1.6)
+    without = run_trial(TOWARD_THE_SUPPORT_FOOT, 1.6,
+                        walking_overrides={'walking': {'swing_counterweight': {'enabled': False}}})
+    assert with_it.survived, (with_it.reason, with_it.max_tilt_deg)
+    assert with_it.details['counterweight'] > 0.2, with_it.details
+    assert not without.survived, (without.max_tilt_deg, without.details)
+    assert without.details['counterweight'] == 0.0
+
+
+def test_on_the_physics_a_push_toward_the_swing_foot_leaves_the_swing_leg_alone():
+    """Walking in place, 1.0 N s to the right at 30 % of a left support: the DCM goes inward of the
+    support sole, the landing catches it; the counterweight never turns."""
+    result = run_trial(TOWARD_THE_SWING_FOOT, 1.0)
+    assert result.survived, result.reason
+    assert result.details['counterweight'] == 0.0, result.details
