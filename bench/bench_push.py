@@ -25,7 +25,8 @@ OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedba
                          'slip_observer': {'enabled': False}},      # and odometry from the leg chain alone
              # and the legs' D the walk asked before its ankle ZMP control (the walk's own 2000 goes
              # with that control; without it the open loop loses half its figure in two cases)
-             'servo_gains': {'walking': {'d': 3000}}}
+             'servo_gains': {'walking': {'d': 3000}},
+             'posture': {'counterweight': {'enabled': False}}}             # and the stand's counterweight
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5
 TILT_IMPULSE = 1.0          # N s, sideways while walking

@@ -6,8 +6,10 @@ Frames: the left sole is the root; the right sole holds the pose it had relative
 the motion started. The CoM moves to the middle of the soles (plus ``com_x_offset``) at
 ``height`` above the left sole; the torso stays upright. Arms and head hold their goals.
 Commands: ``stand`` (stand_module) and ``sit`` (sit_module). While either runs (its motion and
-the hold after it) the legs' D gain is lowered as long as the IMU is calm (``QuietHold``). Parameters come from
-config/walking.yaml (``posture``, ``servo_gains`` and ``kinematic_control``).
+the hold after it) the legs' D gain is lowered as long as the IMU is calm (``QuietHold``), and a
+sideways push that rolls the robot onto one sole's edge abducts the other leg against the roll
+(``StandingCounterweight``, swing_counterweight.py). Parameters come from config/walking.yaml
+(``posture``, ``servo_gains`` and ``kinematic_control``).
 """
 import math
 
@@ -15,10 +17,12 @@ import numpy as np
 
 from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
-from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config
+from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config, typed_values
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
+from op3_manager.modules.swing_counterweight import (StandingCounterweight, StandingCounterweightParams,
+                                                     abduction_offset, hip_roll_links)
 from op3_manager.modules.trajectory import cubic_blend
-from op3_manager.robot.kinematics import Kinematics, rotation_error, skew
+from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, rotation_error, skew
 
 
 class CoMHeightMotion(MotionModule):
@@ -27,7 +31,7 @@ class CoMHeightMotion(MotionModule):
     command = None
 
     def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, servo_gains=None,
-                 quiet_hold=None):
+                 quiet_hold=None, counterweight=None):
         super().__init__(name)
         self.duration = float(duration)
         self.height = float(height)
@@ -37,6 +41,10 @@ class CoMHeightMotion(MotionModule):
         self.servo_gains = servo_gains
         self.quiet_hold = quiet_hold   # {d, gyro_threshold, disturbed_time}: QuietHold's, or None
         self._quiet = None
+        self.counterweight_params = counterweight   # a StandingCounterweightParams, or None
+        self._counterweight = None
+        self._abducted = {}            # joint -> the counterweight's goal offset (rad) applied last cycle
+        self._imu_rotation = None
         self._motion = None
         self._requested = False
         self._holding = False
@@ -51,6 +59,9 @@ class CoMHeightMotion(MotionModule):
             apply_servo_gains(self.result, self.servo_gains['legs'], self.leg_joints)
             if self.quiet_hold:
                 self._quiet = QuietHold(self.servo_gains['legs'], self.control_cycle, **self.quiet_hold)
+        if self.counterweight_params is not None and self.counterweight_params.enabled:
+            self._counterweight = StandingCounterweight(self.counterweight_params, self.control_cycle)
+            self._hip_roll_links = hip_roll_links(self.kin, robot.legs)
 
     def handle_command(self, command):
         if command != self.command:
@@ -62,6 +73,9 @@ class CoMHeightMotion(MotionModule):
         self._holding = False
         if self._quiet is not None:
             self._quiet.restart()
+        if self._counterweight is not None:
+            self._counterweight.reset()
+        self._abducted = {}
 
     def is_running(self):
         return self._requested or self._motion is not None
@@ -81,11 +95,38 @@ class CoMHeightMotion(MotionModule):
     def process(self, dxls, sensors):
         if self._quiet is not None:
             apply_servo_gains(self.result, self._quiet.gains(sensors), self.leg_joints)
+        for name, offset in self._abducted.items():    # the motion's own goals, without last cycle's abduction
+            self.result[name].goal_position -= offset
         q = np.array([dxls[n].present_position for n in self.robot.joint_names])
+        self._move(dxls, q)
+        self._abducted = {}
+        if self._counterweight is not None and sensors and 'imu_qw' in sensors:
+            self._abduct(q, sensors)
+
+    def _commanded(self, dxls, name):
+        """The goal ``name`` was last sent, less the counterweight's offset in it (rad)."""
+        return dxls[name].goal_position - self._abducted.get(name, 0.0)
+
+    def _abduct(self, q, sensors):
+        """The standing counterweight: the high side's hip roll goal offset against the torso's roll."""
+        imu = matrix_from_quaternion([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
+        if self._imu_rotation is None:    # the IMU's axes in body_link's (fixed to the torso: any q gives them)
+            self._imu_rotation = self.kin.link_pose(q, self.robot.config['imu_link'])[:3, :3]
+        world_from_body = imu @ self._imu_rotation.T
+        leg, angle = self._counterweight.update(world_from_body)
+        if leg is None:
+            return
+        name, link = self._hip_roll_links[leg]
+        offset = abduction_offset(self.kin, q, leg, link, angle)
+        self.result[name].goal_position += offset
+        self._abducted[name] = offset
+
+    def _move(self, dxls, q):
+        """The motion's goals this cycle (the CoM cubic, the final blend, the hold)."""
         if self._requested:
             self._requested = False
             for name, state in self.result.items():  # arms and head hold where they were going
-                state.goal_position = dxls[name].goal_position
+                state.goal_position = self._commanded(dxls, name)
             task = self.kin.support_task(q, 'left')
             com_goal, torso_goal = self.targets(q)
             self.ik.reset(np.array([dxls[n].goal_position for n in self.robot.joint_names]))
@@ -96,7 +137,7 @@ class CoMHeightMotion(MotionModule):
         if self._motion is None:
             if not self._holding:
                 for name, state in self.result.items():
-                    state.goal_position = dxls[name].goal_position
+                    state.goal_position = self._commanded(dxls, name)
                 self._holding = True
             return
         m = self._motion
@@ -162,14 +203,16 @@ class QuietHold:
 def _posture_params(config, overrides, which):
     c = load_module_config(config, overrides)
     p = c['posture']
-    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold'),
+    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold', 'counterweight'),
                'config/%s posture' % config)
     quiet = p['quiet_hold']
     if quiet is not None:
         check_keys(quiet, ('d', 'gyro_threshold', 'disturbed_time'), 'config/%s posture.quiet_hold' % config)
     return dict(duration=p['%s_duration' % which], height=c['walking']['lip_height'],
                 kinematic_control=c['kinematic_control'], com_x_offset=p['com_x_offset'], settle_time=p['settle_time'],
-                servo_gains=c['servo_gains'], quiet_hold=quiet)
+                servo_gains=c['servo_gains'], quiet_hold=quiet,
+                counterweight=StandingCounterweightParams(**typed_values(
+                    StandingCounterweightParams, p['counterweight'], 'config/%s posture.counterweight' % config)))
 
 
 class StandModule(CoMHeightMotion):

@@ -48,18 +48,57 @@ def abduction_sign(axis, hip_to_sole, away):
                                 np.asarray(away, dtype=float))) >= 0.0 else -1.0
 
 
-class SwingCounterweight:
-    def __init__(self, params, dt):
-        """``params`` a SwingCounterweightParams; ``dt`` (s) the control cycle."""
-        self.dead_zone = float(params.dead_zone)
-        self.gain = float(params.gain)
-        self.max_angle = float(params.max_angle)
-        self.decay = math.exp(-float(dt) / float(params.release_time)) if params.release_time > 0.0 else 0.0
+def hip_roll_links(kin, legs):
+    """Each side's hip roll joint: {side: (joint name, link index in ``kin``)} from ``legs``
+    ({side: the leg's joint names}, the model's)."""
+    return {side: next((name, int(link)) for name, link in zip(names, kin.leg_links[side])
+                       if name.split('_', 1)[1] == 'hip_roll')
+            for side, names in legs.items()}
+
+
+def abduction_offset(kin, q, leg, hip_roll_link, angle):
+    """The goal offset (rad) of ``leg``'s hip roll joint (its link index ``hip_roll_link`` in
+    ``kin``, a robot/kinematics.Kinematics) that abducts the leg by ``angle`` (rad, >= 0) at the
+    joints ``q``: its sole moves away from the other sole, along the other sole's y axis."""
+    other = 'right' if leg == 'left' else 'left'
+    frames = kin.frames(q)
+    axis = frames[hip_roll_link, :3, :3] @ kin.axis[hip_roll_link]
+    away = frames[kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)
+    sole = frames[kin.sole_index[leg], :3, 3]
+    return abduction_sign(axis, sole - frames[hip_roll_link, :3, 3], away) * float(angle)
+
+
+class HeldAbduction:
+    """An abduction angle that follows what is asked while that grows and otherwise decays with
+    ``release_time`` (s), on the leg it was last asked for; ``dt`` (s) the control cycle."""
+
+    def __init__(self, release_time, dt):
+        self.decay = math.exp(-float(dt) / float(release_time)) if release_time > 0.0 else 0.0
         self.reset()
 
     def reset(self):
         self.angle = 0.0          # rad, the abduction applied
         self.leg = None           # 'left' or 'right': the leg it is applied to
+
+    def hold(self, wanted, leg):
+        """This cycle's wanted angle (rad, >= 0) for ``leg``; returns (the leg or None, its angle)."""
+        held = self.angle * self.decay
+        if wanted > held:
+            self.leg, self.angle = leg, float(wanted)
+        else:
+            self.angle = held
+        if self.angle < 1e-4:
+            self.angle, self.leg = 0.0, None
+        return self.leg, self.angle
+
+
+class SwingCounterweight(HeldAbduction):
+    def __init__(self, params, dt):
+        """``params`` a SwingCounterweightParams; ``dt`` (s) the control cycle."""
+        super().__init__(params.release_time, dt)
+        self.dead_zone = float(params.dead_zone)
+        self.gain = float(params.gain)
+        self.max_angle = float(params.max_angle)
 
     def update(self, dcm_disturbance, support_side, support_yaw, single_support):
         """This cycle's disturbance DCM (m, odom (x, y)) and the support sole (side, yaw in rad);
@@ -68,12 +107,33 @@ class SwingCounterweight:
         if single_support:
             excess = outward_dcm(dcm_disturbance, support_side, support_yaw) - self.dead_zone
             wanted = min(self.max_angle, self.gain * max(0.0, excess))
-        held = self.angle * self.decay
-        if wanted > held:
-            self.leg = 'right' if support_side == 'left' else 'left'
-            self.angle = wanted
-        else:
-            self.angle = held
-        if self.angle < 1e-4:
-            self.angle, self.leg = 0.0, None
-        return self.leg, self.angle
+        return self.hold(wanted, 'right' if support_side == 'left' else 'left')
+
+
+@dataclass(frozen=True)
+class StandingCounterweightParams:
+    enabled: bool
+    dead_zone_deg: float    # deg of the torso's roll that changes nothing
+    gain: float             # rad of hip roll per rad of roll beyond it
+    max_angle: float        # rad
+    release_time: float     # s
+
+
+class StandingCounterweight(HeldAbduction):
+    """Standing (both feet down), a sideways push rolls the robot over one sole's outer edge and
+    lifts the other: that leg, on the high side, is abducted against the torso's roll as the IMU
+    measures it (its body z axis' sideways component in the world), by ``gain`` x the roll beyond
+    the dead zone, at most ``max_angle``, held and released as HeldAbduction."""
+
+    def __init__(self, params, dt):
+        super().__init__(params.release_time, dt)
+        self.dead_zone = math.radians(float(params.dead_zone_deg))
+        self.gain = float(params.gain)
+        self.max_angle = float(params.max_angle)
+
+    def update(self, world_from_body):
+        """This cycle's torso orientation in the world (3x3, from the IMU); returns (the leg to
+        abduct or None, its angle in rad). Rolled toward +y (left) the right leg is the high one."""
+        roll = math.asin(max(-1.0, min(1.0, float(world_from_body[1][2]))))
+        wanted = min(self.max_angle, self.gain * max(0.0, abs(roll) - self.dead_zone))
+        return self.hold(wanted, 'right' if roll > 0.0 else 'left')

@@ -46,7 +46,7 @@ from op3_manager.modules.leg_odometry import LegOdometry
 from op3_manager.modules.lip_mpc import LipModel, LipMpc
 from op3_manager.modules.planner import PlanningError, StepLimits, WalkGoal, foot_beside, plan_to_goal
 from op3_manager.modules.slip_observer import SlipObserver
-from op3_manager.modules.swing_counterweight import SwingCounterweight, abduction_sign
+from op3_manager.modules.swing_counterweight import SwingCounterweight, abduction_offset, hip_roll_links
 from op3_manager.modules.step_adaptation import LatePushGate, MovedStep, landing_offset
 from op3_manager.modules.state_estimation import CoMEstimator, compiled_measured_com, measured_com
 from op3_manager.modules.swing import swing_pose
@@ -160,9 +160,7 @@ class WalkingModule(MotionModule):
                                     if name.split('_', 1)[1] in ('ank_pitch', 'ank_roll')]
                              for side, names in robot.legs.items()}
         # the swing counterweight: each side's hip roll joint (name, link index)
-        self._hip_roll_links = {side: next((name, int(link)) for name, link in zip(names, self.kin.leg_links[side])
-                                           if name.split('_', 1)[1] == 'hip_roll')
-                                for side, names in robot.legs.items()}
+        self._hip_roll_links = hip_roll_links(self.kin, robot.legs)
         self._weight = robot.total_mass * p.gravity
         self._imu_rotation = None     # 3x3: imu_link's axes in body_link's (fixed to it)
 
@@ -614,13 +612,8 @@ class WalkingModule(MotionModule):
                                                     yaw_of(self.walk.feet[support]), single)
         if leg is None:
             return
-        other = 'right' if leg == 'left' else 'left'
         name, link = self._hip_roll_links[leg]
-        frames = self.kin.frames(q)
-        sole = frames[self.kin.sole_index[leg], :3, 3]
-        axis = frames[link, :3, :3] @ self.kin.axis[link]
-        away = frames[self.kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)  # the other sole's outward
-        self.result[name].goal_position += abduction_sign(axis, sole - frames[link, :3, 3], away) * angle
+        self.result[name].goal_position += abduction_offset(self.kin, q, leg, link, angle)
 
     def _measured_com(self, q, imu, side):
         """This cycle's measured CoM (odom, m; state_estimation.measured_com from the ``side``

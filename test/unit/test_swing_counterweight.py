@@ -1,19 +1,23 @@
 """The swing counterweight's law on synthetic DCMs (outward of the support sole, dead zone, gain,
-cap, the ratchet and its release, double support), the abduction's sign on the OP3's model, and on
-the physics: a push toward the support foot survived with it and not without, a push toward the
-swing foot leaving the swing leg alone."""
+cap, the ratchet and its release, double support), the standing counterweight's on synthetic
+torso rolls, the abduction's sign on the OP3's model, and on the physics: a push toward the
+support foot while walking, and a sideways push while standing, survived with them and not
+without; a push toward the swing foot leaving the swing leg alone."""
 import math
 
 import numpy as np
 
 from op3_manager.evaluation.push_recovery import PushCase, run_trial
-from op3_manager.modules.swing_counterweight import (SwingCounterweight, SwingCounterweightParams, abduction_sign,
-                                                     outward_dcm)
+from op3_manager.modules.swing_counterweight import (StandingCounterweight, StandingCounterweightParams,
+                                                     SwingCounterweight, SwingCounterweightParams, abduction_offset,
+                                                     hip_roll_links, outward_dcm)
+from op3_manager.modules.torso_levelling import axis_angle_matrix
 
 DT = 0.008
 RELEASE = 0.15
 TOWARD_THE_SUPPORT_FOOT = PushCase('in place, left at 30 % of a left support', 'walk_in_place', 'left', 'left', 0.3)
 TOWARD_THE_SWING_FOOT = PushCase('in place, right at 30 % of a left support', 'walk_in_place', 'right', 'left', 0.3)
+STANDING_LEFT = PushCase('standing, pushed left', 'stand', 'left')
 
 
 def _counterweight(dead_zone=0.012, gain=20.0, max_angle=0.5, release_time=RELEASE):
@@ -55,21 +59,42 @@ def test_it_holds_while_the_push_grows_and_releases_with_its_time_constant():
     assert (leg, angle) == (None, 0.0)
 
 
-def test_the_abduction_moves_the_swing_sole_away_from_the_other(model, kin):
-    """On the OP3's model at its zero pose: the hip roll turned by the sign moves the sole outward."""
-    q = np.zeros(len(model.joint_names))
-    frames = kin.frames(q)
-    for leg, other in (('left', 'right'), ('right', 'left')):
-        name = '%s_hip_roll' % leg[0]
-        link = kin.leg_links[leg][model.legs[leg].index(name)]
-        axis = frames[link, :3, :3] @ kin.axis[link]
-        sole = frames[kin.sole_index[leg], :3, 3]
-        away = frames[kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)
-        sign = abduction_sign(axis, sole - frames[link, :3, 3], away)
-        turned = q.copy()
-        turned[model.joint_names.index(name)] = 0.1 * sign
-        moved = kin.frames(turned)[kin.sole_index[leg], :3, 3] - sole
-        assert float(moved @ away) > 0.01, (leg, sign, moved)
+def _standing(dead_zone_deg=1.5, gain=40.0, max_angle=0.7, release_time=RELEASE):
+    return StandingCounterweight(StandingCounterweightParams(True, dead_zone_deg, gain, max_angle, release_time), DT)
+
+
+def _rolled(deg):
+    """The torso rolled by ``deg`` about its forward axis: positive takes its top toward +y (left)."""
+    return axis_angle_matrix(np.array([-1.0, 0.0, 0.0]), math.radians(deg))
+
+
+def test_standing_the_high_sides_leg_turns_against_the_roll_beyond_the_dead_zone():
+    assert _standing().update(_rolled(1.4)) == (None, 0.0)
+    leg, angle = _standing().update(_rolled(2.5))              # rolled left: the right leg is the high one
+    assert leg == 'right' and abs(angle - 40.0 * math.radians(1.0)) < 1e-9
+    leg, angle = _standing().update(_rolled(-10.0))
+    assert leg == 'left' and angle == 0.7
+    standing = _standing()
+    standing.update(_rolled(2.5))
+    leg, angle = standing.update(_rolled(0.0))                 # back upright: released
+    assert leg == 'right' and abs(angle - 40.0 * math.radians(1.0) * math.exp(-DT / RELEASE)) < 1e-9
+
+
+def test_the_abduction_moves_the_sole_away_from_the_other(model, kin):
+    """On the OP3's model at its zero pose and in a squat: the hip roll offset moves the sole away
+    from the other sole, for either leg."""
+    links = hip_roll_links(kin, model.legs)
+    for q in (np.zeros(len(model.joint_names)), model.init_pose()):
+        frames = kin.frames(q)
+        for leg, other in (('left', 'right'), ('right', 'left')):
+            name, link = links[leg]
+            offset = abduction_offset(kin, q, leg, link, 0.1)
+            assert abs(abs(offset) - 0.1) < 1e-12
+            turned = np.array(q, dtype=float)
+            turned[model.joint_names.index(name)] += offset
+            moved = kin.frames(turned)[kin.sole_index[leg], :3, 3] - frames[kin.sole_index[leg], :3, 3]
+            away = frames[kin.sole_index[other], :3, 1] * (1.0 if leg == 'left' else -1.0)
+            assert float(moved @ away) > 0.01, (leg, offset, moved)
 
 
 def test_on_the_physics_a_push_toward_the_support_foot_is_survived_with_it():
@@ -83,6 +108,15 @@ def test_on_the_physics_a_push_toward_the_support_foot_is_survived_with_it():
     assert with_it.details['counterweight'] > 0.2, with_it.details
     assert not without.survived, (without.max_tilt_deg, without.details)
     assert without.details['counterweight'] == 0.0
+
+
+def test_on_the_physics_a_sideways_push_while_standing_is_survived_with_it():
+    """Standing, 2.4 N s to the left (the open loop survives 2.20; the ground truth; 2026-12-22: with
+    it survived at 16.5 deg; without, the robot falls over its left side)."""
+    with_it = run_trial(STANDING_LEFT, 2.4)
+    without = run_trial(STANDING_LEFT, 2.4, walking_overrides={'posture': {'counterweight': {'enabled': False}}})
+    assert with_it.survived, (with_it.reason, with_it.max_tilt_deg)
+    assert not without.survived, without.max_tilt_deg
 
 
 def test_on_the_physics_a_push_toward_the_swing_foot_leaves_the_swing_leg_alone():
