@@ -39,7 +39,7 @@ posture:
     disturbed_time: 2.0      # s, servo_gains.legs.d from the last disturbed reading for this long
   counterweight:             # the stand and sit modules (swing_counterweight.StandingCounterweight): a sideways push
     enabled: true            # rolls the robot onto one sole's edge; the other leg's hip roll is abducted against the
-                             # torso's roll (IMU): standing pushed sideways 2.20 -> 2.40 N s survived (design-notes.md)
+                             # torso's roll (IMU): standing pushed sideways 2.20 -> 2.45 N s survived (design-notes.md)
     dead_zone_deg: 1.5       # deg of roll (standing still: under 0.1)
     gain: 40.0               # rad of hip roll per rad of roll beyond it
     max_angle: 0.7           # rad
