@@ -26,7 +26,8 @@ OPEN_LOOP = {'walking': {'gyro_damping': {'enabled': False},      # every feedba
              # and the legs' D the walk asked before its ankle ZMP control (the walk's own 2000 goes
              # with that control; without it the open loop loses half its figure in two cases)
              'servo_gains': {'walking': {'d': 3000}},
-             'posture': {'counterweight': {'enabled': False}}}             # and the stand's counterweight
+             'posture': {'counterweight': {'enabled': False},               # and the stand's counterweights
+                         'arm_counterweight': {'enabled': False}}}
 CLOSED_LOOP = {}                                                # the configuration as it is
 TARGET_RATIO = 1.5
 TILT_IMPULSE = 1.0          # N s, sideways while walking

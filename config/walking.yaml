@@ -44,6 +44,12 @@ posture:
     gain: 40.0               # rad of hip roll per rad of roll beyond it
     max_angle: 0.7           # rad
     release_time: 0.15       # s
+  arm_counterweight:         # the stand and sit modules (swing_counterweight.arm_counterweight_angle): pushed forward or
+    enabled: true            # backward the robot rocks on its toes or heels; the arms' shoulder pitch turns with the
+                             # torso's pitch (IMU), their mass behind the edge (design-notes.md)
+    dead_zone_deg: 1.5       # deg of pitch (standing still: under 0.1)
+    gain: 20.0               # rad of shoulder pitch per rad of pitch beyond it
+    max_angle: 1.5           # rad
 walking:
   lip_height: 0.231          # m, CoM height of the LIP (eta = sqrt(g / h))
   gravity: 9.81

@@ -19,8 +19,9 @@ from op3_manager.errors import CommandRefused
 from op3_manager.framework.module import STATUS_INFO, DynamixelState, MotionModule
 from op3_manager.modules.config_params import apply_servo_gains, check_keys, load_module_config, typed_values
 from op3_manager.modules.kinematic_control import KinematicController, TaskTargets
-from op3_manager.modules.swing_counterweight import (StandingCounterweight, StandingCounterweightParams,
-                                                     abduction_offset, hip_roll_links)
+from op3_manager.modules.swing_counterweight import (ArmCounterweightParams, StandingCounterweight,
+                                                     StandingCounterweightParams, abduction_offset,
+                                                     arm_counterweight_angle, hip_roll_links)
 from op3_manager.modules.trajectory import cubic_blend
 from op3_manager.robot.kinematics import Kinematics, matrix_from_quaternion, rotation_error, skew
 
@@ -31,7 +32,7 @@ class CoMHeightMotion(MotionModule):
     command = None
 
     def __init__(self, name, duration, height, kinematic_control, com_x_offset=0.0, settle_time=0.5, servo_gains=None,
-                 quiet_hold=None, counterweight=None):
+                 quiet_hold=None, counterweight=None, arm_counterweight=None):
         super().__init__(name)
         self.duration = float(duration)
         self.height = float(height)
@@ -43,6 +44,7 @@ class CoMHeightMotion(MotionModule):
         self._quiet = None
         self.counterweight_params = counterweight   # a StandingCounterweightParams, or None
         self._counterweight = None
+        self.arm_counterweight = arm_counterweight  # an ArmCounterweightParams, or None
         self._abducted = {}            # joint -> the counterweight's goal offset (rad) applied last cycle
         self._imu_rotation = None
         self._motion = None
@@ -62,6 +64,9 @@ class CoMHeightMotion(MotionModule):
         if self.counterweight_params is not None and self.counterweight_params.enabled:
             self._counterweight = StandingCounterweight(self.counterweight_params, self.control_cycle)
             self._hip_roll_links = hip_roll_links(self.kin, robot.legs)
+        # the arm counterweight: each shoulder pitch joint (name, link index)
+        self._shoulder_pitch_links = [(name, int(np.nonzero(self.kin.q_index == robot.joint_index[name])[0][0]))
+                                      for name in robot.joint_names if name.split('_', 1)[-1] == 'sho_pitch']
 
     def handle_command(self, command):
         if command != self.command:
@@ -100,26 +105,36 @@ class CoMHeightMotion(MotionModule):
         q = np.array([dxls[n].present_position for n in self.robot.joint_names])
         self._move(dxls, q)
         self._abducted = {}
-        if self._counterweight is not None and sensors and 'imu_qw' in sensors:
-            self._abduct(q, sensors)
+        if sensors and 'imu_qw' in sensors:
+            self._counter(q, sensors)
 
     def _commanded(self, dxls, name):
         """The goal ``name`` was last sent, less the counterweight's offset in it (rad)."""
         return dxls[name].goal_position - self._abducted.get(name, 0.0)
 
-    def _abduct(self, q, sensors):
-        """The standing counterweight: the high side's hip roll goal offset against the torso's roll."""
+    def _counter(self, q, sensors):
+        """The counterweights: the high side's hip roll against the torso's roll, the arms'
+        shoulder pitch against its pitch."""
         imu = matrix_from_quaternion([sensors['imu_qx'], sensors['imu_qy'], sensors['imu_qz'], sensors['imu_qw']])
         if self._imu_rotation is None:    # the IMU's axes in body_link's (fixed to the torso: any q gives them)
             self._imu_rotation = self.kin.link_pose(q, self.robot.config['imu_link'])[:3, :3]
         world_from_body = imu @ self._imu_rotation.T
-        leg, angle = self._counterweight.update(world_from_body)
-        if leg is None:
-            return
-        name, link = self._hip_roll_links[leg]
-        offset = abduction_offset(self.kin, q, leg, link, angle)
-        self.result[name].goal_position += offset
-        self._abducted[name] = offset
+        offsets = {}
+        if self._counterweight is not None:
+            leg, angle = self._counterweight.update(world_from_body)
+            if leg is not None:
+                name, link = self._hip_roll_links[leg]
+                offsets[name] = abduction_offset(self.kin, q, leg, link, angle)
+        if self.arm_counterweight is not None and self.arm_counterweight.enabled and self._motion is None:
+            # in the hold only: the stand-up's own pitch would move the arms
+            angle = arm_counterweight_angle(world_from_body, self.arm_counterweight)
+            if angle != 0.0:
+                frames = self.kin.frames(q)
+                for name, link in self._shoulder_pitch_links:     # turned about body_link's +y by angle
+                    offsets[name] = angle * float((frames[link, :3, :3] @ self.kin.axis[link])[1])
+        for name, offset in offsets.items():
+            self.result[name].goal_position += offset
+            self._abducted[name] = offset
 
     def _move(self, dxls, q):
         """The motion's goals this cycle (the CoM cubic, the final blend, the hold)."""
@@ -203,8 +218,8 @@ class QuietHold:
 def _posture_params(config, overrides, which):
     c = load_module_config(config, overrides)
     p = c['posture']
-    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold', 'counterweight'),
-               'config/%s posture' % config)
+    check_keys(p, ('stand_duration', 'sit_duration', 'settle_time', 'com_x_offset', 'quiet_hold', 'counterweight',
+                   'arm_counterweight'), 'config/%s posture' % config)
     quiet = p['quiet_hold']
     if quiet is not None:
         check_keys(quiet, ('d', 'gyro_threshold', 'disturbed_time'), 'config/%s posture.quiet_hold' % config)
@@ -212,7 +227,9 @@ def _posture_params(config, overrides, which):
                 kinematic_control=c['kinematic_control'], com_x_offset=p['com_x_offset'], settle_time=p['settle_time'],
                 servo_gains=c['servo_gains'], quiet_hold=quiet,
                 counterweight=StandingCounterweightParams(**typed_values(
-                    StandingCounterweightParams, p['counterweight'], 'config/%s posture.counterweight' % config)))
+                    StandingCounterweightParams, p['counterweight'], 'config/%s posture.counterweight' % config)),
+                arm_counterweight=ArmCounterweightParams(**typed_values(
+                    ArmCounterweightParams, p['arm_counterweight'], 'config/%s posture.arm_counterweight' % config)))
 
 
 class StandModule(CoMHeightMotion):

@@ -137,3 +137,22 @@ class StandingCounterweight(HeldAbduction):
         roll = math.asin(max(-1.0, min(1.0, float(world_from_body[1][2]))))
         wanted = min(self.max_angle, self.gain * max(0.0, abs(roll) - self.dead_zone))
         return self.hold(wanted, 'right' if roll > 0.0 else 'left')
+
+
+@dataclass(frozen=True)
+class ArmCounterweightParams:
+    enabled: bool
+    dead_zone_deg: float    # deg of the torso's pitch that changes nothing
+    gain: float             # rad of shoulder pitch per rad of pitch beyond it
+    max_angle: float        # rad
+
+
+def arm_counterweight_angle(world_from_body, params):
+    """Standing, a push forward or backward rocks the robot on its toes or heels as one body: the
+    arms turn about the torso's y axis with the pitch the IMU measures (pitched forward, the arms
+    go back: their mass behind the edge the robot rocks on), by ``gain`` x the pitch beyond the
+    dead zone, at most ``max_angle``. ``world_from_body`` (3x3) the torso's orientation; returns
+    rad about body_link's +y (positive: the arms' lower ends go backward)."""
+    pitch = math.asin(max(-1.0, min(1.0, float(world_from_body[0][2]))))   # + : the torso's top forward
+    excess = max(0.0, abs(pitch) - math.radians(float(params.dead_zone_deg)))
+    return math.copysign(min(float(params.max_angle), float(params.gain) * excess), pitch) if excess > 0.0 else 0.0

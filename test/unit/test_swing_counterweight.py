@@ -8,7 +8,8 @@ import math
 import numpy as np
 
 from op3_manager.evaluation.push_recovery import PushCase, run_trial
-from op3_manager.modules.swing_counterweight import (StandingCounterweight, StandingCounterweightParams,
+from op3_manager.modules.swing_counterweight import (ArmCounterweightParams, StandingCounterweight,
+                                                     StandingCounterweightParams, arm_counterweight_angle,
                                                      SwingCounterweight, SwingCounterweightParams, abduction_offset,
                                                      hip_roll_links, outward_dcm)
 from op3_manager.modules.torso_levelling import axis_angle_matrix
@@ -18,6 +19,7 @@ RELEASE = 0.15
 TOWARD_THE_SUPPORT_FOOT = PushCase('in place, left at 30 % of a left support', 'walk_in_place', 'left', 'left', 0.3)
 TOWARD_THE_SWING_FOOT = PushCase('in place, right at 30 % of a left support', 'walk_in_place', 'right', 'left', 0.3)
 STANDING_LEFT = PushCase('standing, pushed left', 'stand', 'left')
+STANDING_FORWARD = PushCase('standing, pushed forward', 'stand', 'forward')
 
 
 def _counterweight(dead_zone=0.012, gain=20.0, max_angle=0.5, release_time=RELEASE):
@@ -80,6 +82,18 @@ def test_standing_the_high_sides_leg_turns_against_the_roll_beyond_the_dead_zone
     assert leg == 'right' and abs(angle - 40.0 * math.radians(1.0) * math.exp(-DT / RELEASE)) < 1e-9
 
 
+def test_standing_the_arms_turn_with_the_pitch_beyond_the_dead_zone():
+    params = ArmCounterweightParams(True, 1.5, 20.0, 1.5)
+
+    def pitched(deg):    # + : the torso's top forward
+        return axis_angle_matrix(np.array([0.0, 1.0, 0.0]), math.radians(deg))
+    assert arm_counterweight_angle(pitched(1.4), params) == 0.0
+    assert abs(arm_counterweight_angle(pitched(4.5), params) - 20.0 * math.radians(3.0)) < 1e-9
+    assert abs(arm_counterweight_angle(pitched(-4.5), params) + 20.0 * math.radians(3.0)) < 1e-9
+    assert arm_counterweight_angle(pitched(30.0), params) == 1.5
+    assert arm_counterweight_angle(_rolled(10.0), params) == 0.0             # a roll is not a pitch
+
+
 def test_the_abduction_moves_the_sole_away_from_the_other(model, kin):
     """On the OP3's model at its zero pose and in a squat: the hip roll offset moves the sole away
     from the other sole, for either leg."""
@@ -115,6 +129,16 @@ def test_on_the_physics_a_sideways_push_while_standing_is_survived_with_it():
     it survived at 16.5 deg; without, the robot falls over its left side)."""
     with_it = run_trial(STANDING_LEFT, 2.4)
     without = run_trial(STANDING_LEFT, 2.4, walking_overrides={'posture': {'counterweight': {'enabled': False}}})
+    assert with_it.survived, (with_it.reason, with_it.max_tilt_deg)
+    assert not without.survived, without.max_tilt_deg
+
+
+def test_on_the_physics_a_push_forward_while_standing_is_survived_with_the_arms():
+    """Standing, 1.65 N s forward (the open loop survives 1.50; 2026-12-22: with the arm
+    counterweight survived at 16.0 deg; without, the robot falls forward onto its knees)."""
+    with_it = run_trial(STANDING_FORWARD, 1.65)
+    without = run_trial(STANDING_FORWARD, 1.65,
+                        walking_overrides={'posture': {'arm_counterweight': {'enabled': False}}})
     assert with_it.survived, (with_it.reason, with_it.max_tilt_deg)
     assert not without.survived, without.max_tilt_deg
 
