@@ -111,11 +111,16 @@ class SwingCounterweight(HeldAbduction):
 
 
 @dataclass(frozen=True)
-class StandingCounterweightParams:
+class TiltLawParams:
+    """A law on the torso's tilt (the IMU's): nothing within the dead zone, then gain x the excess, capped."""
     enabled: bool
-    dead_zone_deg: float    # deg of the torso's roll that changes nothing
-    gain: float             # rad of hip roll per rad of roll beyond it
+    dead_zone_deg: float    # deg of the tilt (the standing counterweight's roll, the arms' pitch) that changes nothing
+    gain: float             # rad of joint per rad of tilt beyond it
     max_angle: float        # rad
+
+
+@dataclass(frozen=True)
+class StandingCounterweightParams(TiltLawParams):
     release_time: float     # s
 
 
@@ -140,11 +145,8 @@ class StandingCounterweight(HeldAbduction):
 
 
 @dataclass(frozen=True)
-class ArmCounterweightParams:
-    enabled: bool
-    dead_zone_deg: float    # deg of the torso's pitch that changes nothing
-    gain: float             # rad of shoulder pitch per rad of pitch beyond it
-    max_angle: float        # rad
+class ArmCounterweightParams(TiltLawParams):
+    """The arms' shoulder pitch against the torso's pitch (arm_counterweight_angle)."""
 
 
 def arm_counterweight_angle(world_from_body, params):
